@@ -1,0 +1,186 @@
+"""DTW matrix of all 432 NAO behavior trajectories: rprae_rt against its peers, in one run.
+
+    python benches/bench_dtw.py [--data PATH]      # the real measurement
+    python benches/bench_dtw.py --quick            # tiny random input, seconds (run by the tests)
+
+Prints microseconds per pair (best of several runs; each symmetric matrix
+counts its n(n-1)/2 pairs) and, for each peer, how many times slower it is
+than rprae_rt computing the same definition with the same number of threads
+where it has a choice. Peers too slow for the whole matrix are timed on a
+random subset of its pairs (the "pairs" column says how many). Every peer's
+values are checked against rprae_rt's ("max rel err").
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+EUCLID = "euclidean, symmetric1"
+SQEUCLID = "sqeuclidean, sqrt at end"
+
+
+@dataclass
+class Row:
+    name: str
+    definition: str
+    threads: str
+    pairs: int
+    seconds: float
+    max_rel_err: float | None = None
+    ours_key: str | None = None  # the rprae_rt row this row's ratio is taken against
+
+    @property
+    def us_per_pair(self) -> float:
+        return self.seconds / self.pairs * 1e6
+
+
+def best_of(repeats: int, f: Callable[[], object]) -> tuple[float, object]:
+    best, out = float("inf"), None
+    for _ in range(repeats):
+        t = time.perf_counter()
+        out = f()
+        best = min(best, time.perf_counter() - t)
+    return best, out
+
+
+def load(args: argparse.Namespace) -> list[np.ndarray]:
+    if args.quick:
+        rng = np.random.default_rng(0)
+        return [rng.normal(size=(rng.integers(5, 12), 10)).cumsum(0) * 0.05 for _ in range(16)]
+    from rprae_rt import nao
+
+    return [r.joints for r in nao.behaviors(args.data)]
+
+
+def rprae_rows(trajs: list[np.ndarray], repeats: int) -> dict[str, tuple[float, list[list[float]]]]:
+    """Time the four rprae_rt variants with this process's thread count."""
+    from rprae_rt import dtw
+
+    out = {}
+    for local in ("euclidean", "sqeuclidean"):
+        for dtype in ("float64", "float32"):
+            data = [t.astype(dtype) for t in trajs]
+            dtw.matrix(data, local=local)
+            seconds, m = best_of(repeats, lambda: dtw.matrix(data, local=local))
+            out[f"{local} {dtype}"] = (seconds, np.asarray(m).tolist())
+    return out
+
+
+def rprae_in_subprocess(args: argparse.Namespace, threads: int) -> dict[str, tuple[float, np.ndarray]]:
+    env = dict(os.environ, RAYON_NUM_THREADS=str(threads))
+    cmd = [sys.executable, __file__, "--only-rprae"] + (["--quick"] if args.quick else []) + (["--data", args.data] if args.data else [])
+    res = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True)
+    return {k: (s, np.array(m)) for k, (s, m) in json.loads(res.stdout).items()}
+
+
+def rel_err(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.max(np.abs(a - b) / np.maximum(np.abs(b), 1e-12)))
+
+
+def subset(n: int, count: int, seed: int = 0) -> list[tuple[int, int]]:
+    rng = np.random.default_rng(seed)
+    i, j = rng.integers(0, n, size=(2, count))
+    return [(a, b) for a, b in zip(i, j) if a != b]
+
+
+def peers(trajs: list[np.ndarray], ours: dict[str, np.ndarray], args: argparse.Namespace) -> list[Row]:
+    from dtaidistance import dtw_ndim
+    from tslearn.metrics import cdist_dtw
+    from tslearn.utils import to_time_series_dataset
+    import dtw as dtw_python
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+    from conftest import reference_dtw
+
+    n = len(trajs)
+    full = n * (n - 1) // 2
+    upper = np.triu_indices(n, k=1)
+    rows = []
+    for parallel, threads in ((True, "all (OpenMP)"), (False, "1")):
+        dtaidistance_fast = lambda: dtw_ndim.distance_matrix_fast(trajs, parallel=parallel)  # noqa: E731
+        seconds, m = best_of(args.repeats, dtaidistance_fast)
+        err = rel_err(np.asarray(m)[upper], ours["sqeuclidean float64"][upper])
+        rows.append(Row(f"dtaidistance distance_matrix_fast(parallel={parallel})", SQEUCLID, threads, full, seconds, err, "sqeuclidean float64"))
+
+    dataset = to_time_series_dataset(trajs)
+    cdist_dtw(dataset[:3])  # numba compiles on first use
+    seconds, m = best_of(1, lambda: cdist_dtw(dataset))
+    err = rel_err(np.asarray(m)[upper], ours["sqeuclidean float64"][upper])
+    rows.append(Row("tslearn cdist_dtw", SQEUCLID, "1", full, seconds, err, "sqeuclidean float64"))
+
+    some = subset(n, args.subset)
+    seconds, vals = best_of(1, lambda: [dtw_python.dtw(trajs[i], trajs[j], dist_method="euclidean", step_pattern="symmetric1", distance_only=True).distance for i, j in some])
+    err = rel_err(np.array(vals), np.array([ours["euclidean float64"][i, j] for i, j in some]))
+    rows.append(Row("dtw-python dtw(symmetric1)", EUCLID, "1", len(some), seconds, err, "euclidean float64"))
+
+    few = some[: max(2, args.subset // 20)]
+    seconds, vals = best_of(1, lambda: [reference_dtw(trajs[i], trajs[j]) for i, j in few])
+    err = rel_err(np.array(vals), np.array([ours["euclidean float64"][i, j] for i, j in few]))
+    rows.append(Row("NumPy reference (tests/conftest.py)", EUCLID, "1", len(few), seconds, err, "euclidean float64"))
+    return rows
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--data", help="NAO dataset; default $RPRAE_DATA or ../shared/datasets/prae_nao")
+    p.add_argument("--quick", action="store_true", help="tiny random input, to check the bench runs")
+    p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--subset", type=int, default=2000, help="pairs timed for the slow peers")
+    p.add_argument("--only-rprae", action="store_true", help=argparse.SUPPRESS)
+    args = p.parse_args()
+    if args.quick:
+        args.repeats, args.subset = 1, 40
+    elif args.data is None and "RPRAE_DATA" not in os.environ:
+        args.data = str(Path(__file__).resolve().parents[2] / "shared" / "datasets" / "prae_nao")
+    trajs = load(args)
+    if args.only_rprae:
+        print(json.dumps(rprae_rows(trajs, args.repeats)))
+        return
+
+    from rprae_rt import dtw
+
+    n = len(trajs)
+    full = n * (n - 1) // 2
+    by_threads = {t: rprae_in_subprocess(args, t) for t in (1, os.cpu_count() or 1)}
+    rows = []
+    for threads, results in by_threads.items():
+        for key, (seconds, _) in results.items():
+            local, dtype = key.split()
+            rows.append(Row(f"rprae_rt dtw.matrix {dtype}", EUCLID if local == "euclidean" else SQEUCLID, str(threads), full, seconds))
+    ours = {k: m for k, (_, m) in by_threads[max(by_threads)].items()}
+    rows += peers(trajs, ours, args)
+
+    reference = {k: s for k, (s, _) in by_threads[max(by_threads)].items()}
+    lengths = [len(t) for t in trajs]
+    print(f"DTW matrix of {n} trajectories (T {min(lengths)}-{max(lengths)}, d {trajs[0].shape[1]}), {full} pairs; "
+          f"rprae_rt SIMD: {dtw.simd_level()}; {os.cpu_count()} CPUs{'; QUICK (random data)' if args.quick else ''}")
+    print()
+    print(f"| {'implementation':<55} | {'definition':<24} | {'threads':<12} | {'pairs':>6} | {'us/pair':>8} | {'x rprae_rt':>10} | {'max rel err':>11} |")
+    print(f"|{'-' * 57}|{'-' * 26}|{'-' * 14}|{'-' * 8}|{'-' * 10}|{'-' * 12}|{'-' * 13}|")
+    for r in rows:
+        ratio = f"{r.us_per_pair / (reference[r.ours_key] / full * 1e6):.1f}" if r.ours_key else ""
+        err = f"{r.max_rel_err:.1e}" if r.max_rel_err is not None else ""
+        print(f"| {r.name:<55} | {r.definition:<24} | {r.threads:<12} | {r.pairs:>6} | {r.us_per_pair:>8.3f} | {ratio:>10} | {err:>11} |")
+    threads = max(by_threads)
+    dtai = next(r for r in rows if "parallel=True" in r.name).us_per_pair
+    print()
+    print(f"Targets against dtaidistance (parallel=True), rprae_rt with {threads} threads:")
+    for key, target in (("euclidean float64", 3), ("sqeuclidean float64", 5), ("sqeuclidean float32", 10), ("euclidean float32", 10)):
+        speedup = dtai / (reference[key] / full * 1e6)
+        print(f"  {key:<20} {speedup:5.1f}x (target {target}x: {'met' if speedup >= target else 'NOT met'})")
+    one, many = by_threads[1], by_threads[threads]
+    print("Threads: " + ", ".join(f"{k} {one[k][0] / many[k][0]:.2f}x with {threads}" for k in one))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,96 @@
+//! Many DTW distances at once, one pair per SIMD lane (see `simd`), with the
+//! packs spread over rayon's threads.
+//!
+//! `pairs` sorts its pairs by length so that a pack wastes few padded cells.
+//! `matrix` sorts the xs by length, packs `LANES` of them once and runs that
+//! pack against every y (broadcast to all lanes), so packing costs nothing
+//! per pair.
+
+use ndarray::{Array2, ArrayView2};
+use rayon::prelude::*;
+
+use crate::dtw::Options;
+use crate::simd::{Lanes, Level, Workspace};
+use crate::validate::check_lists;
+use crate::Error;
+
+/// How many ys one task runs against one pack of xs: enough to amortize the
+/// packing, few enough to balance the threads.
+const YS_PER_TASK: usize = 32;
+
+/// `dtw(xs[k], ys[k])` for every `k`.
+pub fn pairs<T: Lanes>(xs: &[ArrayView2<T>], ys: &[ArrayView2<T>], opts: &Options) -> Result<Vec<f64>, Error> {
+    if xs.len() != ys.len() {
+        return Err(Error::PairCount { xs: xs.len(), ys: ys.len() });
+    }
+    check_lists(&[("xs", xs), ("ys", ys)])?;
+    let level = Level::detect();
+    let mut order: Vec<usize> = (0..xs.len()).collect();
+    order.sort_unstable_by_key(|&k| (xs[k].nrows(), ys[k].nrows()));
+    let packs: Vec<Vec<f64>> = order
+        .par_chunks(T::LANES)
+        .map_init(Workspace::default, |ws, chunk| {
+            let pairs: Vec<_> = chunk.iter().map(|&k| (xs[k].view(), ys[k].view())).collect();
+            let mut out = vec![0.0; chunk.len()];
+            T::solve_pairs(level, ws, &pairs, opts, &mut out);
+            out
+        })
+        .collect();
+    let mut values = vec![0.0; xs.len()];
+    for (&k, v) in order.iter().zip(packs.into_iter().flatten()) {
+        values[k] = v;
+    }
+    Ok(values)
+}
+
+/// The `(len(xs), len(ys))` matrix of `dtw(xs[i], ys[j])`; with `ys = None`
+/// the symmetric matrix of `xs` against itself, each pair computed once.
+pub fn matrix<T: Lanes>(xs: &[ArrayView2<T>], ys: Option<&[ArrayView2<T>]>, opts: &Options) -> Result<Array2<f64>, Error> {
+    let symmetric = ys.is_none();
+    match ys {
+        Some(ys) => check_lists(&[("xs", xs), ("ys", ys)])?,
+        None => check_lists(&[("xs", xs)])?,
+    };
+    let mut order: Vec<usize> = (0..xs.len()).collect();
+    order.sort_by_key(|&i| xs[i].nrows());
+    let packs: Vec<&[usize]> = order.chunks(T::LANES).collect();
+    // For the symmetric case the ys are the xs in sorted order, and pack g only
+    // meets the ys from its own first member on.
+    let ys_of: Vec<usize> = match ys {
+        Some(ys) => (0..ys.len()).collect(),
+        None => order.clone(),
+    };
+    let ys = ys.unwrap_or(xs);
+    let n_ys = ys_of.len();
+    let first_y = |g: usize| if symmetric { g * T::LANES } else { 0 };
+    let tasks: Vec<(usize, usize, usize)> = (0..packs.len())
+        .flat_map(|g| {
+            (first_y(g)..n_ys)
+                .step_by(YS_PER_TASK)
+                .map(move |start| (g, start, (start + YS_PER_TASK).min(n_ys)))
+        })
+        .collect();
+    let level = Level::detect();
+    let results: Vec<Vec<f64>> = tasks
+        .par_iter()
+        .map_init(Workspace::default, |ws, &(g, start, end)| {
+            let pack: Vec<_> = packs[g].iter().map(|&i| xs[i].view()).collect();
+            let task_ys: Vec<_> = ys_of[start..end].iter().map(|&j| ys[j].view()).collect();
+            let mut out = vec![0.0; task_ys.len() * T::LANES];
+            T::solve_group(level, ws, &pack, &task_ys, opts, &mut out);
+            out
+        })
+        .collect();
+    let mut out = Array2::zeros((xs.len(), ys.len()));
+    for (&(g, start, end), values) in tasks.iter().zip(&results) {
+        for (row, &j) in values.chunks(T::LANES).zip(&ys_of[start..end]) {
+            for (&v, &i) in row.iter().zip(packs[g]) {
+                out[[i, j]] = v;
+                if symmetric {
+                    out[[j, i]] = v;
+                }
+            }
+        }
+    }
+    Ok(out)
+}

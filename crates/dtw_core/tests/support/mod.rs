@@ -1,0 +1,2 @@
+#[path = "nao_impl.rs"]
+pub mod nao;

@@ -1,0 +1,50 @@
+"""Shared fixtures: the real NAO data and a NumPy reference DTW."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from rprae_rt import nao
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def nao_root() -> Path:
+    """$RPRAE_DATA, else ../shared/datasets/prae_nao beside the repository; missing data fails, never skips."""
+    candidates = [os.environ.get(nao.DATA_ENV), REPO.parent / "shared" / "datasets" / "prae_nao"]
+    for c in candidates:
+        if c is not None:
+            try:
+                return nao.find_root(c)
+            except FileNotFoundError:
+                pass
+    pytest.fail(f"NAO dataset not found (tried {candidates}); set {nao.DATA_ENV}")
+
+
+@pytest.fixture(scope="session")
+def nao_data() -> Path:
+    return nao_root()
+
+
+@pytest.fixture(scope="session")
+def nao_behaviors(nao_data: Path) -> list[nao.Recording]:
+    return nao.behaviors(nao_data)
+
+
+def reference_dtw(x: np.ndarray, y: np.ndarray, local: str = "euclidean", window: int | None = None) -> float:
+    """The definition, cell by cell, in float64."""
+    x, y = np.asarray(x, np.float64), np.asarray(y, np.float64)
+    sq = ((x[:, None, :] - y[None, :, :]) ** 2).sum(-1)
+    cost = sq if local == "sqeuclidean" else np.sqrt(sq)
+    n, m = cost.shape
+    acc = np.full((n + 1, m + 1), np.inf)
+    acc[0, 0] = 0.0
+    for i in range(1, n + 1):
+        for j in range(1, m + 1):
+            if window is None or abs(i - j) <= window:
+                acc[i, j] = cost[i - 1, j - 1] + min(acc[i - 1, j - 1], acc[i - 1, j], acc[i, j - 1])
+    return float(np.sqrt(acc[n, m]) if local == "sqeuclidean" else acc[n, m])
