@@ -31,8 +31,12 @@ fn bench_matrix(c: &mut Criterion) {
     eprintln!("SIMD level: {}", dtw_core::simd_level());
     for local in [LocalCost::Euclidean, LocalCost::SqEuclidean] {
         let opts = Options { local, window: None };
-        g.bench_function(format!("{local:?} f64"), |b| b.iter(|| matrix(&f64s, None, &opts).unwrap()));
-        g.bench_function(format!("{local:?} f32"), |b| b.iter(|| matrix(&f32s, None, &opts).unwrap()));
+        g.bench_function(format!("{local:?} f64"), |b| {
+            b.iter(|| matrix(&f64s, None, &opts).unwrap())
+        });
+        g.bench_function(format!("{local:?} f32"), |b| {
+            b.iter(|| matrix(&f32s, None, &opts).unwrap())
+        });
     }
     g.finish();
 }

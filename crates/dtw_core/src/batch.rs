@@ -21,7 +21,10 @@ const YS_PER_TASK: usize = 32;
 /// `dtw(xs[k], ys[k])` for every `k`.
 pub fn pairs<T: Lanes>(xs: &[ArrayView2<T>], ys: &[ArrayView2<T>], opts: &Options) -> Result<Vec<f64>, Error> {
     if xs.len() != ys.len() {
-        return Err(Error::PairCount { xs: xs.len(), ys: ys.len() });
+        return Err(Error::PairCount {
+            xs: xs.len(),
+            ys: ys.len(),
+        });
     }
     check_lists(&[("xs", xs), ("ys", ys)])?;
     let level = Level::detect();
@@ -45,7 +48,11 @@ pub fn pairs<T: Lanes>(xs: &[ArrayView2<T>], ys: &[ArrayView2<T>], opts: &Option
 
 /// The `(len(xs), len(ys))` matrix of `dtw(xs[i], ys[j])`; with `ys = None`
 /// the symmetric matrix of `xs` against itself, each pair computed once.
-pub fn matrix<T: Lanes>(xs: &[ArrayView2<T>], ys: Option<&[ArrayView2<T>]>, opts: &Options) -> Result<Array2<f64>, Error> {
+pub fn matrix<T: Lanes>(
+    xs: &[ArrayView2<T>],
+    ys: Option<&[ArrayView2<T>]>,
+    opts: &Options,
+) -> Result<Array2<f64>, Error> {
     let symmetric = ys.is_none();
     match ys {
         Some(ys) => check_lists(&[("xs", xs), ("ys", ys)])?,

@@ -30,17 +30,29 @@ fn affine(traj: &ArrayView2<f64>, lo: &[f64], hi: &[f64], out: (f64, f64)) -> Re
     let d = traj.ncols();
     for (name, v) in [("lo", lo), ("hi", hi)] {
         if v.len() != d {
-            return Err(Error::invalid(name, format!("has {} values but traj has {d} columns", v.len())));
+            return Err(Error::invalid(
+                name,
+                format!("has {} values but traj has {d} columns", v.len()),
+            ));
         }
         if let Some(k) = v.iter().position(|x| !x.is_finite()) {
-            return Err(Error::invalid(name, format!("value {} at joint {k} is not finite", v[k])));
+            return Err(Error::invalid(
+                name,
+                format!("value {} at joint {k} is not finite", v[k]),
+            ));
         }
     }
     if let Some(k) = (0..d).find(|&k| hi[k] <= lo[k]) {
-        return Err(Error::invalid("hi", format!("joint {k} has hi {} <= lo {}", hi[k], lo[k])));
+        return Err(Error::invalid(
+            "hi",
+            format!("joint {k} has hi {} <= lo {}", hi[k], lo[k]),
+        ));
     }
     if !(out.0.is_finite() && out.1.is_finite() && out.1 > out.0) {
-        return Err(Error::invalid("out", format!("({}, {}) must be finite with out[0] < out[1]", out.0, out.1)));
+        return Err(Error::invalid(
+            "out",
+            format!("({}, {}) must be finite with out[0] < out[1]", out.0, out.1),
+        ));
     }
     let scale: Vec<f64> = (0..d).map(|k| (out.1 - out.0) / (hi[k] - lo[k])).collect();
     let offset: Vec<f64> = (0..d).map(|k| out.0 - lo[k] * scale[k]).collect();

@@ -17,31 +17,47 @@ use ndarray::ArrayView2;
 use crate::dtw::Options;
 use crate::real::{min, Real};
 
+/// An instruction set the kernel is compiled for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Level {
-    #[allow(dead_code)]
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     Avx512,
-    #[allow(dead_code)]
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     Avx2,
     Portable,
 }
 
 impl Level {
-    /// The best level this CPU supports, detected once.
+    /// The level to use, decided once: the best this CPU supports, or a lower
+    /// one named by `RPRAE_SIMD` (`avx2`, `portable`) to compare them.
     pub(crate) fn detect() -> Self {
         static LEVEL: OnceLock<Level> = OnceLock::new();
         *LEVEL.get_or_init(|| {
-            #[cfg(target_arch = "x86_64")]
-            {
-                if std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("fma") {
-                    return Level::Avx512;
-                }
-                if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-                    return Level::Avx2;
-                }
-            }
-            Level::Portable
+            let supported = Self::supported();
+            let wanted = std::env::var("RPRAE_SIMD").ok();
+            supported
+                .iter()
+                .copied()
+                .find(|l| wanted.as_deref() == Some(l.name()))
+                .unwrap_or(supported[0])
         })
+    }
+
+    /// Every level this CPU can run, best first.
+    pub(crate) fn supported() -> Vec<Level> {
+        let mut levels = Vec::new();
+        #[cfg(target_arch = "x86_64")]
+        {
+            let fma = std::is_x86_feature_detected!("fma");
+            if fma && std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512vl") {
+                levels.push(Level::Avx512);
+            }
+            if fma && std::is_x86_feature_detected!("avx2") {
+                levels.push(Level::Avx2);
+            }
+        }
+        levels.push(Level::Portable);
+        levels
     }
 
     pub(crate) fn name(self) -> &'static str {
@@ -50,14 +66,6 @@ impl Level {
             Level::Avx2 => "avx2",
             Level::Portable => "portable",
         }
-    }
-
-    /// Every level this CPU can run, best first.
-    #[cfg(test)]
-    pub(crate) fn available() -> Vec<Level> {
-        let all = [Level::Avx512, Level::Avx2, Level::Portable];
-        let best = all.iter().position(|&l| l == Level::detect()).unwrap();
-        all[best..].to_vec()
     }
 }
 
@@ -74,16 +82,35 @@ pub struct Workspace<T> {
 pub trait Lanes: Real {
     const LANES: usize;
     /// `out[k] = dtw(pairs[k])` for up to `LANES` pairs.
-    fn solve_pairs(level: Level, ws: &mut Workspace<Self>, pairs: &[(ArrayView2<Self>, ArrayView2<Self>)], opts: &Options, out: &mut [f64]);
+    fn solve_pairs(
+        level: Level,
+        ws: &mut Workspace<Self>,
+        pairs: &[(ArrayView2<Self>, ArrayView2<Self>)],
+        opts: &Options,
+        out: &mut [f64],
+    );
     /// `out[j * LANES + l] = dtw(xs[l], ys[j])` for up to `LANES` xs, packed once for all ys.
-    fn solve_group(level: Level, ws: &mut Workspace<Self>, xs: &[ArrayView2<Self>], ys: &[ArrayView2<Self>], opts: &Options, out: &mut [f64]);
+    fn solve_group(
+        level: Level,
+        ws: &mut Workspace<Self>,
+        xs: &[ArrayView2<Self>],
+        ys: &[ArrayView2<Self>],
+        opts: &Options,
+        out: &mut [f64],
+    );
 }
 
 macro_rules! impl_lanes {
     ($t:ty, $lanes:expr) => {
         impl Lanes for $t {
             const LANES: usize = $lanes;
-            fn solve_pairs(level: Level, ws: &mut Workspace<Self>, pairs: &[(ArrayView2<Self>, ArrayView2<Self>)], opts: &Options, out: &mut [f64]) {
+            fn solve_pairs(
+                level: Level,
+                ws: &mut Workspace<Self>,
+                pairs: &[(ArrayView2<Self>, ArrayView2<Self>)],
+                opts: &Options,
+                out: &mut [f64],
+            ) {
                 match level {
                     // SAFETY: `Level::detect` returns these levels only after checking the CPU features.
                     #[cfg(target_arch = "x86_64")]
@@ -93,7 +120,14 @@ macro_rules! impl_lanes {
                     _ => pairs_kernel::<$t, $lanes, false>(ws, pairs, opts, out),
                 }
             }
-            fn solve_group(level: Level, ws: &mut Workspace<Self>, xs: &[ArrayView2<Self>], ys: &[ArrayView2<Self>], opts: &Options, out: &mut [f64]) {
+            fn solve_group(
+                level: Level,
+                ws: &mut Workspace<Self>,
+                xs: &[ArrayView2<Self>],
+                ys: &[ArrayView2<Self>],
+                opts: &Options,
+                out: &mut [f64],
+            ) {
                 match level {
                     // SAFETY: as above.
                     #[cfg(target_arch = "x86_64")]
@@ -118,13 +152,20 @@ mod x86 {
         ($features:literal, $pairs:ident, $group:ident) => {
             #[target_feature(enable = $features)]
             pub(super) unsafe fn $pairs<T: Real, const L: usize>(
-                ws: &mut Workspace<T>, pairs: &[(ArrayView2<T>, ArrayView2<T>)], opts: &Options, out: &mut [f64],
+                ws: &mut Workspace<T>,
+                pairs: &[(ArrayView2<T>, ArrayView2<T>)],
+                opts: &Options,
+                out: &mut [f64],
             ) {
                 pairs_kernel::<T, L, true>(ws, pairs, opts, out)
             }
             #[target_feature(enable = $features)]
             pub(super) unsafe fn $group<T: Real, const L: usize>(
-                ws: &mut Workspace<T>, xs: &[ArrayView2<T>], ys: &[ArrayView2<T>], opts: &Options, out: &mut [f64],
+                ws: &mut Workspace<T>,
+                xs: &[ArrayView2<T>],
+                ys: &[ArrayView2<T>],
+                opts: &Options,
+                out: &mut [f64],
             ) {
                 group_kernel::<T, L, true>(ws, xs, ys, opts, out)
             }
@@ -157,7 +198,10 @@ fn lane_rows<T, const L: usize>(seqs: &[&ArrayView2<T>]) -> [usize; L] {
 
 #[inline(always)]
 fn pairs_kernel<T: Real, const L: usize, const FMA: bool>(
-    ws: &mut Workspace<T>, pairs: &[(ArrayView2<T>, ArrayView2<T>)], opts: &Options, out: &mut [f64],
+    ws: &mut Workspace<T>,
+    pairs: &[(ArrayView2<T>, ArrayView2<T>)],
+    opts: &Options,
+    out: &mut [f64],
 ) {
     let xs: Vec<_> = pairs.iter().map(|p| &p.0).collect();
     let ys: Vec<_> = pairs.iter().map(|p| &p.1).collect();
@@ -174,7 +218,11 @@ fn pairs_kernel<T: Real, const L: usize, const FMA: bool>(
 
 #[inline(always)]
 fn group_kernel<T: Real, const L: usize, const FMA: bool>(
-    ws: &mut Workspace<T>, xs: &[ArrayView2<T>], ys: &[ArrayView2<T>], opts: &Options, out: &mut [f64],
+    ws: &mut Workspace<T>,
+    xs: &[ArrayView2<T>],
+    ys: &[ArrayView2<T>],
+    opts: &Options,
+    out: &mut [f64],
 ) {
     let xs: Vec<_> = xs.iter().collect();
     let xr = lane_rows::<T, L>(&xs);
@@ -308,23 +356,35 @@ mod tests {
     #[test]
     fn every_level_matches_the_scalar_definition() {
         let seqs: Vec<_> = (0..11).map(|k| walk(3 + 2 * k, 4, k as u64)).collect();
-        for level in Level::available() {
+        for level in Level::supported() {
             for local in [LocalCost::Euclidean, LocalCost::SqEuclidean] {
                 for window in [None, Some(0), Some(3), Some(50)] {
                     let opts = Options { local, window };
-                    let pairs: Vec<_> = seqs.iter().zip(seqs.iter().rev()).map(|(a, b)| (a.view(), b.view())).collect();
+                    let pairs: Vec<_> = seqs
+                        .iter()
+                        .zip(seqs.iter().rev())
+                        .map(|(a, b)| (a.view(), b.view()))
+                        .collect();
                     let mut ws = Workspace::default();
                     let mut out = vec![0.0; 5];
                     f64::solve_pairs(level, &mut ws, &pairs[..5], &opts, &mut out);
                     for (k, (a, b)) in pairs[..5].iter().enumerate() {
-                        close(out[k], distance(a.view(), b.view(), &opts).unwrap(), &format!("{level:?} {opts:?} pair {k}"));
+                        close(
+                            out[k],
+                            distance(a.view(), b.view(), &opts).unwrap(),
+                            &format!("{level:?} {opts:?} pair {k}"),
+                        );
                     }
                     let views: Vec<_> = seqs.iter().map(|s| s.view()).collect();
                     let mut out = vec![0.0; 11 * 8];
                     f64::solve_group(level, &mut ws, &views[..6], &views, &opts, &mut out);
                     for (j, y) in views.iter().enumerate() {
                         for (l, x) in views[..6].iter().enumerate() {
-                            close(out[j * 8 + l], distance(x.view(), y.view(), &opts).unwrap(), &format!("{level:?} {opts:?} group {l} {j}"));
+                            close(
+                                out[j * 8 + l],
+                                distance(x.view(), y.view(), &opts).unwrap(),
+                                &format!("{level:?} {opts:?} group {l} {j}"),
+                            );
                         }
                     }
                 }

@@ -12,7 +12,11 @@ pub fn resample(traj: ArrayView2<f64>, length: usize) -> Result<Array2<f64>, Err
         return Err(Error::invalid("length", "must be at least 1"));
     }
     let (t, d) = traj.dim();
-    let step = if length > 1 { (t - 1) as f64 / (length - 1) as f64 } else { 0.0 };
+    let step = if length > 1 {
+        (t - 1) as f64 / (length - 1) as f64
+    } else {
+        0.0
+    };
     Ok(Array2::from_shape_fn((length, d), |(r, k)| {
         let pos = r as f64 * step;
         let i = (pos.floor() as usize).min(t - 1);
@@ -32,6 +36,11 @@ pub fn motion_steps(traj: ArrayView2<f64>, tol: f64) -> Result<usize, Error> {
     if !(tol.is_finite() && tol >= 0.0) {
         return Err(Error::invalid("tol", format!("must be finite and >= 0, got {tol}")));
     }
-    let moves = |t: usize| traj.row(t).iter().zip(traj.row(t - 1)).any(|(a, b)| (a - b).abs() > tol);
+    let moves = |t: usize| {
+        traj.row(t)
+            .iter()
+            .zip(traj.row(t - 1))
+            .any(|(a, b)| (a - b).abs() > tol)
+    };
     Ok((1..traj.nrows()).rev().find(|&t| moves(t)).map_or(1, |t| t + 1))
 }

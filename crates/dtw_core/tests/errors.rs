@@ -16,16 +16,28 @@ fn msg<T>(r: Result<T, Error>) -> String {
 fn single_pair() {
     let ok = Array2::<f64>::zeros((3, 2));
     let o = Options::default();
-    assert_eq!(msg(distance(Array2::<f64>::zeros((0, 2)).view(), ok.view(), &o)), "x is empty: a trajectory needs at least one row");
-    assert_eq!(msg(distance(ok.view(), Array2::<f64>::zeros((2, 0)).view(), &o)), "y has no columns: a frame needs at least one value");
+    assert_eq!(
+        msg(distance(Array2::<f64>::zeros((0, 2)).view(), ok.view(), &o)),
+        "x is empty: a trajectory needs at least one row"
+    );
+    assert_eq!(
+        msg(distance(ok.view(), Array2::<f64>::zeros((2, 0)).view(), &o)),
+        "y has no columns: a frame needs at least one value"
+    );
     assert_eq!(
         msg(warping_path(ok.view(), Array2::<f64>::zeros((3, 5)).view(), &o)),
         "y has 5 columns but x has 2: all frames must have the same dimension"
     );
     let nan = array![[0.0, 1.0], [f64::NAN, 0.0]];
-    assert_eq!(msg(distance(nan.view(), ok.view(), &o)), "x has NaN at row 1, column 0: values must be finite");
+    assert_eq!(
+        msg(distance(nan.view(), ok.view(), &o)),
+        "x has NaN at row 1, column 0: values must be finite"
+    );
     let inf = array![[0.0f32, f32::NEG_INFINITY]];
-    assert_eq!(msg(distance(inf.view(), inf.view(), &o)), "x has -inf at row 0, column 1: values must be finite");
+    assert_eq!(
+        msg(distance(inf.view(), inf.view(), &o)),
+        "x has -inf at row 0, column 1: values must be finite"
+    );
 }
 
 #[test]
@@ -33,7 +45,10 @@ fn lists() {
     let a = Array2::<f64>::zeros((3, 2));
     let bad = Array2::<f64>::zeros((3, 4));
     let o = Options::default();
-    assert_eq!(msg(pairs(&[a.view()], &[a.view(), a.view()], &o)), "xs has 1 trajectories but ys has 2: pairs needs two lists of the same length");
+    assert_eq!(
+        msg(pairs(&[a.view()], &[a.view(), a.view()], &o)),
+        "xs has 1 trajectories but ys has 2: pairs needs two lists of the same length"
+    );
     assert_eq!(
         msg(matrix(&[a.view(), a.view(), bad.view()], None, &o)),
         "xs[2] has 4 columns but xs[0] has 2: all frames must have the same dimension"
@@ -48,16 +63,34 @@ fn lists() {
 #[test]
 fn local_cost_names() {
     assert_eq!("sqeuclidean".parse::<LocalCost>().unwrap(), LocalCost::SqEuclidean);
-    assert_eq!(msg("manhattan".parse::<LocalCost>()), "local must be 'euclidean' or 'sqeuclidean', got \"manhattan\"");
+    assert_eq!(
+        msg("manhattan".parse::<LocalCost>()),
+        "local must be 'euclidean' or 'sqeuclidean', got \"manhattan\""
+    );
 }
 
 #[test]
 fn trajectory_tools() {
     let t = Array2::<f64>::zeros((4, 2));
-    assert_eq!(msg(normalize(t.view(), &[0.0], &[1.0, 1.0], (-0.8, 0.8))), "lo: has 1 values but traj has 2 columns");
-    assert_eq!(msg(normalize(t.view(), &[0.0, 1.0], &[1.0, 1.0], (-0.8, 0.8))), "hi: joint 1 has hi 1 <= lo 1");
-    assert_eq!(msg(denormalize(t.view(), &[0.0, 0.0], &[1.0, 1.0], (1.0, 1.0))), "out: (1, 1) must be finite with out[0] < out[1]");
+    assert_eq!(
+        msg(normalize(t.view(), &[0.0], &[1.0, 1.0], (-0.8, 0.8))),
+        "lo: has 1 values but traj has 2 columns"
+    );
+    assert_eq!(
+        msg(normalize(t.view(), &[0.0, 1.0], &[1.0, 1.0], (-0.8, 0.8))),
+        "hi: joint 1 has hi 1 <= lo 1"
+    );
+    assert_eq!(
+        msg(denormalize(t.view(), &[0.0, 0.0], &[1.0, 1.0], (1.0, 1.0))),
+        "out: (1, 1) must be finite with out[0] < out[1]"
+    );
     assert_eq!(msg(resample(t.view(), 0)), "length: must be at least 1");
-    assert_eq!(msg(motion_steps(t.view(), f64::NAN)), "tol: must be finite and >= 0, got NaN");
-    assert_eq!(msg(resample(Array2::<f64>::zeros((0, 2)).view(), 3)), "traj is empty: a trajectory needs at least one row");
+    assert_eq!(
+        msg(motion_steps(t.view(), f64::NAN)),
+        "tol: must be finite and >= 0, got NaN"
+    );
+    assert_eq!(
+        msg(resample(Array2::<f64>::zeros((0, 2)).view(), 3)),
+        "traj is empty: a trajectory needs at least one row"
+    );
 }

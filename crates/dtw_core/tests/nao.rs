@@ -18,7 +18,11 @@ fn batched_matrix_matches_single_pairs() {
         for i in 0..sample.len() {
             for j in 0..sample.len() {
                 let want = distance(sample[i], sample[j], &opts).unwrap();
-                assert!((m[[i, j]] - want).abs() <= 1e-12 * want.max(1.0), "{i} {j}: {} vs {want}", m[[i, j]]);
+                assert!(
+                    (m[[i, j]] - want).abs() <= 1e-12 * want.max(1.0),
+                    "{i} {j}: {} vs {want}",
+                    m[[i, j]]
+                );
             }
         }
         let owned: Vec<Array2<f32>> = sample.iter().map(|t| t.mapv(|v| v as f32)).collect();
@@ -32,8 +36,12 @@ fn batched_matrix_matches_single_pairs() {
 
 #[test]
 fn normalization_round_trips_on_nao() {
-    let lo = [-2.0857, -0.3142, -2.0857, -1.5446, -1.8238, -2.0857, -1.3265, -2.0857, 0.0349, -1.8238];
-    let hi = [2.0857, 1.3265, 2.0857, -0.0349, 1.8238, 2.0857, 0.3142, 2.0857, 1.5446, 1.8238];
+    let lo = [
+        -2.0857, -0.3142, -2.0857, -1.5446, -1.8238, -2.0857, -1.3265, -2.0857, 0.0349, -1.8238,
+    ];
+    let hi = [
+        2.0857, 1.3265, 2.0857, -0.0349, 1.8238, 2.0857, 0.3142, 2.0857, 1.5446, 1.8238,
+    ];
     for t in nao::behaviors().iter().take(20) {
         let raw = denormalize(t.view(), &lo, &hi, (-0.8, 0.8)).unwrap();
         let back = normalize(raw.view(), &lo, &hi, (-0.8, 0.8)).unwrap();

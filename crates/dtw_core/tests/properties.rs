@@ -16,8 +16,17 @@ fn brute_force(x: &Array2<f64>, y: &Array2<f64>, opts: &Options) -> f64 {
             if opts.window.is_some_and(|w| i.abs_diff(j) > w) {
                 continue;
             }
-            let sq: f64 = x.row(i - 1).iter().zip(y.row(j - 1)).map(|(a, b)| (a - b) * (a - b)).sum();
-            let c = if opts.local == LocalCost::SqEuclidean { sq } else { sq.sqrt() };
+            let sq: f64 = x
+                .row(i - 1)
+                .iter()
+                .zip(y.row(j - 1))
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum();
+            let c = if opts.local == LocalCost::SqEuclidean {
+                sq
+            } else {
+                sq.sqrt()
+            };
             acc[i][j] = c + acc[i - 1][j - 1].min(acc[i - 1][j]).min(acc[i][j - 1]);
         }
     }

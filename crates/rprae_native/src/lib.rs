@@ -86,23 +86,47 @@ macro_rules! typed {
     ($t:ty, $distance:ident, $path:ident, $pairs:ident, $matrix:ident) => {
         /// DTW distance of one pair of (T, d) arrays.
         #[pyfunction]
-        fn $distance(py: Python<'_>, x: PyReadonlyArray2<$t>, y: PyReadonlyArray2<$t>, local: &str, window: Option<usize>) -> PyResult<f64> {
+        fn $distance(
+            py: Python<'_>,
+            x: PyReadonlyArray2<$t>,
+            y: PyReadonlyArray2<$t>,
+            local: &str,
+            window: Option<usize>,
+        ) -> PyResult<f64> {
             distance(py, x, y, local, window)
         }
         /// DTW distance and warping path (k, 2) of one pair.
         #[pyfunction]
-        fn $path<'py>(py: Python<'py>, x: PyReadonlyArray2<$t>, y: PyReadonlyArray2<$t>, local: &str, window: Option<usize>) -> PyResult<(f64, Bound<'py, PyArray2<i64>>)> {
+        fn $path<'py>(
+            py: Python<'py>,
+            x: PyReadonlyArray2<$t>,
+            y: PyReadonlyArray2<$t>,
+            local: &str,
+            window: Option<usize>,
+        ) -> PyResult<(f64, Bound<'py, PyArray2<i64>>)> {
             warping_path(py, x, y, local, window)
         }
         /// DTW distances of xs[k] and ys[k], one per k.
         #[pyfunction]
-        fn $pairs<'py>(py: Python<'py>, xs: Vec<PyReadonlyArray2<$t>>, ys: Vec<PyReadonlyArray2<$t>>, local: &str, window: Option<usize>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        fn $pairs<'py>(
+            py: Python<'py>,
+            xs: Vec<PyReadonlyArray2<$t>>,
+            ys: Vec<PyReadonlyArray2<$t>>,
+            local: &str,
+            window: Option<usize>,
+        ) -> PyResult<Bound<'py, PyArray1<f64>>> {
             pairs(py, xs, ys, local, window)
         }
         /// DTW distance matrix of xs against ys (or xs itself when ys is None).
         #[pyfunction]
         #[pyo3(signature = (xs, ys, local, window))]
-        fn $matrix<'py>(py: Python<'py>, xs: Vec<PyReadonlyArray2<$t>>, ys: Option<Vec<PyReadonlyArray2<$t>>>, local: &str, window: Option<usize>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        fn $matrix<'py>(
+            py: Python<'py>,
+            xs: Vec<PyReadonlyArray2<$t>>,
+            ys: Option<Vec<PyReadonlyArray2<$t>>>,
+            local: &str,
+            window: Option<usize>,
+        ) -> PyResult<Bound<'py, PyArray2<f64>>> {
             matrix(py, xs, ys, local, window)
         }
     };
@@ -112,14 +136,26 @@ typed!(f32, distance_f32, warping_path_f32, pairs_f32, matrix_f32);
 
 /// Map traj (T, d) from per-joint [lo, hi] onto [out_lo, out_hi].
 #[pyfunction]
-fn normalize<'py>(py: Python<'py>, traj: PyReadonlyArray2<f64>, lo: Vec<f64>, hi: Vec<f64>, out: (f64, f64)) -> PyResult<Bound<'py, PyArray2<f64>>> {
+fn normalize<'py>(
+    py: Python<'py>,
+    traj: PyReadonlyArray2<f64>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    out: (f64, f64),
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let traj = traj.as_array();
     Ok(run(py, || dtw_core::normalize::normalize(traj, &lo, &hi, out))?.into_pyarray(py))
 }
 
 /// Inverse of normalize.
 #[pyfunction]
-fn denormalize<'py>(py: Python<'py>, traj: PyReadonlyArray2<f64>, lo: Vec<f64>, hi: Vec<f64>, out: (f64, f64)) -> PyResult<Bound<'py, PyArray2<f64>>> {
+fn denormalize<'py>(
+    py: Python<'py>,
+    traj: PyReadonlyArray2<f64>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    out: (f64, f64),
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let traj = traj.as_array();
     Ok(run(py, || dtw_core::normalize::denormalize(traj, &lo, &hi, out))?.into_pyarray(py))
 }

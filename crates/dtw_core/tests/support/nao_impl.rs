@@ -22,7 +22,8 @@ pub fn behaviors() -> Vec<Array2<f64>> {
     let mut files = Vec::new();
     for split in ["behavior_train", "behavior_test"] {
         let dir = root.join(split);
-        let sessions = std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("NAO data not found at {}: {e}; set RPRAE_DATA", dir.display()));
+        let sessions = std::fs::read_dir(&dir)
+            .unwrap_or_else(|e| panic!("NAO data not found at {}: {e}; set RPRAE_DATA", dir.display()));
         for session in sessions {
             for f in std::fs::read_dir(session.unwrap().path()).unwrap() {
                 files.push(f.unwrap().path());
