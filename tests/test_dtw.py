@@ -206,3 +206,9 @@ class TestBadInput:
             dtw.matrix([x], window=-1)
         with pytest.raises(TypeError, match="window must be an int, got float"):
             dtw.distance(x, x, window=2.5)
+
+
+def test_a_path_too_large_to_allocate_is_a_memory_error_not_a_crash():
+    long = np.zeros((200_000, 1))
+    with pytest.raises(MemoryError, match="warping path of a 200000 x 200000 pair needs 40000400001 values"):
+        dtw.distance(long, long, return_path=True)

@@ -10,6 +10,7 @@ use ndarray::{Array2, ArrayView2};
 use rayon::prelude::*;
 
 use crate::dtw::Options;
+use crate::error::try_filled;
 use crate::simd::{Lanes, Level, Workspace};
 use crate::validate::check_lists;
 use crate::Error;
@@ -58,6 +59,11 @@ pub fn matrix<T: Lanes>(
         Some(ys) => check_lists(&[("xs", xs), ("ys", ys)])?,
         None => check_lists(&[("xs", xs)])?,
     };
+    let n_ys = ys.map_or(xs.len(), |ys| ys.len());
+    let cells = try_filled(xs.len(), n_ys, 0.0, || {
+        format!("a {} x {n_ys} distance matrix", xs.len())
+    })?;
+    let mut out = Array2::from_shape_vec((xs.len(), n_ys), cells).expect("one value per cell");
     let mut order: Vec<usize> = (0..xs.len()).collect();
     order.sort_by_key(|&i| xs[i].nrows());
     let packs: Vec<&[usize]> = order.chunks(T::LANES).collect();
@@ -68,7 +74,6 @@ pub fn matrix<T: Lanes>(
         None => order.clone(),
     };
     let ys = ys.unwrap_or(xs);
-    let n_ys = ys_of.len();
     let first_y = |g: usize| if symmetric { g * T::LANES } else { 0 };
     let tasks: Vec<(usize, usize, usize)> = (0..packs.len())
         .flat_map(|g| {
@@ -88,7 +93,6 @@ pub fn matrix<T: Lanes>(
             out
         })
         .collect();
-    let mut out = Array2::zeros((xs.len(), ys.len()));
     for (&(g, start, end), values) in tasks.iter().zip(&results) {
         for (row, &j) in values.chunks(T::LANES).zip(&ys_of[start..end]) {
             for (&v, &i) in row.iter().zip(packs[g]) {

@@ -21,6 +21,7 @@ use std::str::FromStr;
 
 use ndarray::ArrayView2;
 
+use crate::error::try_filled;
 use crate::real::{min, Real};
 use crate::validate::{check_one, check_same_dim};
 use crate::Error;
@@ -71,6 +72,18 @@ impl Options {
     }
 }
 
+/// Before row `i` reuses a buffer, its cells just outside `lo..=hi` must read
+/// as unreachable: the next row looks at `lo - 1 ..= hi + 1`, and a
+/// two-rows-old value may linger there. Cells further out are never read,
+/// so a window costs O(width) per row, not O(m).
+#[inline(always)]
+pub(crate) fn reset_edges<V: Copy>(row: &mut [V], lo: usize, hi: usize, inf: V) {
+    row[lo - 1] = inf;
+    if let Some(v) = row.get_mut(hi + 1) {
+        *v = inf;
+    }
+}
+
 #[inline(always)]
 pub(crate) fn local_cost<T: Real>(x: &[T], y: &[T], squared: bool) -> T {
     let mut acc = T::ZERO;
@@ -118,8 +131,11 @@ pub fn distance<T: Real>(x: ArrayView2<T>, y: ArrayView2<T>, opts: &Options) -> 
     let mut cur = vec![T::INFINITY; m + 1];
     prev[0] = T::ZERO;
     for (i, xi) in xf.chunks_exact(d).enumerate().map(|(i, r)| (i + 1, r)) {
-        cur.fill(T::INFINITY);
         let (lo, hi) = opts.columns(i, m);
+        if lo > hi {
+            return Ok(f64::INFINITY); // the window has left the grid: no path
+        }
+        reset_edges(&mut cur, lo, hi, T::INFINITY);
         let mut left = T::INFINITY;
         for j in lo..=hi {
             let best = min(min(prev[j - 1], prev[j]), left);
@@ -128,7 +144,12 @@ pub fn distance<T: Real>(x: ArrayView2<T>, y: ArrayView2<T>, opts: &Options) -> 
         }
         std::mem::swap(&mut prev, &mut cur);
     }
-    Ok(finish(prev[m], opts))
+    let (lo, hi) = opts.columns(x.nrows(), m);
+    Ok(if (lo..=hi).contains(&m) {
+        finish(prev[m], opts)
+    } else {
+        f64::INFINITY
+    })
 }
 
 /// The DTW distance and one optimal warping path, as `(i, j)` index pairs from
@@ -145,7 +166,9 @@ pub fn warping_path<T: Real>(
     let ((n, d), m) = (x.dim(), y.nrows());
     let squared = opts.local.is_squared();
     let w = m + 1;
-    let mut acc = vec![T::INFINITY; (n + 1) * w];
+    let mut acc = try_filled(n + 1, w, T::INFINITY, || {
+        format!("the warping path of a {n} x {m} pair")
+    })?;
     acc[0] = T::ZERO;
     for i in 1..=n {
         let (lo, hi) = opts.columns(i, m);

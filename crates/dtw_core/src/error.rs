@@ -25,8 +25,28 @@ pub enum Error {
     PairCount { xs: usize, ys: usize },
     #[error("local must be 'euclidean' or 'sqeuclidean', got {0:?}")]
     UnknownLocal(String),
+    #[error("{what} needs {cells} values, more memory than can be allocated")]
+    TooLarge { what: String, cells: u128 },
     #[error("{arg}: {reason}")]
     Invalid { arg: String, reason: String },
+}
+
+/// A vector of `rows * cols` copies of `value`, or `TooLarge` instead of aborting the process.
+pub(crate) fn try_filled<T: Clone>(
+    rows: usize,
+    cols: usize,
+    value: T,
+    what: impl Fn() -> String,
+) -> Result<Vec<T>, Error> {
+    let too_large = || Error::TooLarge {
+        what: what(),
+        cells: rows as u128 * cols as u128,
+    };
+    let len = rows.checked_mul(cols).ok_or_else(too_large)?;
+    let mut v = Vec::new();
+    v.try_reserve_exact(len).map_err(|_| too_large())?;
+    v.resize(len, value);
+    Ok(v)
 }
 
 impl Error {

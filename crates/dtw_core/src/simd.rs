@@ -14,7 +14,7 @@ use std::sync::OnceLock;
 
 use ndarray::ArrayView2;
 
-use crate::dtw::Options;
+use crate::dtw::{reset_edges, Options};
 use crate::real::{min, Real};
 
 /// An instruction set the kernel is compiled for.
@@ -295,15 +295,14 @@ fn dp<T: Real, const L: usize, const FMA: bool, Y: Lane<T, L>>(
     let mut result = inf;
     for i in 1..=n {
         let (lo, hi) = opts.columns(i, m);
-        if opts.window.is_some() {
-            cur.fill(inf);
-        } else {
-            cur[0] = inf;
+        if lo > hi {
+            break; // the window has left the grid: lanes not yet read have no path
         }
+        reset_edges(cur, lo, hi, inf);
         let xi = &xs[(i - 1) * d..i * d];
         // One pass: the local costs of later cells are independent of the
         // min-add chain, so the CPU computes them while the chain waits.
-        let mut left = if lo <= hi { cur[lo - 1] } else { inf };
+        let mut left = inf;
         for j in lo..=hi {
             let mut c = [T::ZERO; L];
             for (a, b) in xi.iter().zip(&y[(j - 1) * d..j * d]) {
@@ -325,7 +324,7 @@ fn dp<T: Real, const L: usize, const FMA: bool, Y: Lane<T, L>>(
             cur[j] = left;
         }
         for l in 0..L {
-            if x_rows[l] == i {
+            if x_rows[l] == i && (lo..=hi).contains(&y_rows[l]) {
                 result[l] = cur[y_rows[l]][l];
             }
         }

@@ -94,3 +94,33 @@ fn trajectory_tools() {
         "traj is empty: a trajectory needs at least one row"
     );
 }
+
+#[test]
+fn results_too_large_to_allocate_are_errors_not_aborts() {
+    let long = Array2::<f64>::zeros((200_000, 1));
+    let e = warping_path(long.view(), long.view(), &Options::default()).unwrap_err();
+    assert!(matches!(e, Error::TooLarge { .. }), "{e}");
+    assert_eq!(
+        e.to_string(),
+        "the warping path of a 200000 x 200000 pair needs 40000400001 values, more memory than can be allocated"
+    );
+    assert_eq!(
+        distance(
+            long.view(),
+            long.view(),
+            &Options {
+                window: Some(0),
+                ..Options::default()
+            }
+        )
+        .unwrap(),
+        0.0
+    );
+    let tiny = Array2::<f64>::zeros((1, 1));
+    let many = vec![tiny.view(); 150_000];
+    let e = matrix(&many, None, &Options::default()).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "a 150000 x 150000 distance matrix needs 22500000000 values, more memory than can be allocated"
+    );
+}

@@ -9,15 +9,18 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use dtw_core::{Error, Lanes, LocalCost, Options};
 use ndarray::{Array1, Array2, ArrayView2};
 use numpy::{Element, IntoPyArray, PyArray1, PyArray2, PyReadonlyArray2};
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyMemoryError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
-/// Run `f` without the GIL; a core error becomes ValueError, and a panic
+/// Run `f` without the GIL; a core error becomes ValueError (MemoryError when too large), and a panic
 /// (a bug: inputs are validated) becomes RuntimeError instead of reaching Python.
 fn run<R: Send>(py: Python<'_>, f: impl FnOnce() -> Result<R, Error> + Send) -> PyResult<R> {
     py.detach(|| catch_unwind(AssertUnwindSafe(f)))
         .map_err(|_| PyRuntimeError::new_err("internal error in dtw_core (please report it)"))?
-        .map_err(|e| PyValueError::new_err(e.to_string()))
+        .map_err(|e| match e {
+            Error::TooLarge { .. } => PyMemoryError::new_err(e.to_string()),
+            _ => PyValueError::new_err(e.to_string()),
+        })
 }
 
 fn options(local: &str, window: Option<usize>) -> PyResult<Options> {
