@@ -1,4 +1,4 @@
-"""The .pyi stubs describe the compiled module, and the package type-checks against them."""
+"""The .pyi stubs describe the compiled module, and the packages type-check (strict) against them."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-PACKAGE = Path(__file__).resolve().parents[1] / "python" / "rprae_rt"
+PYTHON = Path(__file__).resolve().parents[1] / "python"
 
 
 def test_stubs_match_the_compiled_module():
@@ -14,6 +14,6 @@ def test_stubs_match_the_compiled_module():
     assert res.returncode == 0, res.stdout + res.stderr
 
 
-def test_package_type_checks():
-    res = subprocess.run([sys.executable, "-m", "mypy", "--strict", str(PACKAGE)], capture_output=True, text=True)
+def test_packages_type_check():
+    res = subprocess.run([sys.executable, "-m", "mypy", "--strict", str(PYTHON / "rprae_rt"), str(PYTHON / "rprae_train")], capture_output=True, text=True)
     assert res.returncode == 0, res.stdout + res.stderr
