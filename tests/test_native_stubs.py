@@ -6,7 +6,8 @@ import subprocess
 import sys
 from pathlib import Path
 
-PYTHON = Path(__file__).resolve().parents[1] / "python"
+REPO = Path(__file__).resolve().parents[1]
+PYTHON = REPO / "python"
 
 
 def test_stubs_match_the_compiled_module():
@@ -15,5 +16,5 @@ def test_stubs_match_the_compiled_module():
 
 
 def test_packages_type_check():
-    res = subprocess.run([sys.executable, "-m", "mypy", "--strict", str(PYTHON / "rprae_rt"), str(PYTHON / "rprae_train")], capture_output=True, text=True)
+    res = subprocess.run([sys.executable, "-m", "mypy", "--config-file", str(REPO / "pyproject.toml"), str(PYTHON / "rprae_rt"), str(PYTHON / "rprae_train")], capture_output=True, text=True)
     assert res.returncode == 0, res.stdout + res.stderr

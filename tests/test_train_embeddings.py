@@ -1,0 +1,105 @@
+"""rprae_train.embeddings: the default GloVe, files in every gensim format, BOS/EOS, missing words."""
+
+from __future__ import annotations
+
+import hashlib
+
+import numpy as np
+import pytest
+from gensim.models import FastText, KeyedVectors
+from gensim.models.fasttext import save_facebook_model
+
+from rprae_train import embeddings
+from rprae_train.synonyms import BOS_EOS, TOKENS, WORDS
+
+
+@pytest.fixture(scope="module")
+def glove():
+    return embeddings.load()
+
+
+class TestGlove:
+    def test_has_every_token_in_50_dimensions(self, glove):
+        assert glove.dim == 50 and glove.name == "glove-6b-50d"
+        table = glove.table(TOKENS)
+        assert table.shape == (41, 50) and table.dtype == np.float32
+        assert len(glove.vectors.index_to_key) == 400_000
+
+    def test_record_hashes_the_token_table(self, glove):
+        rec = glove.record()
+        assert (rec.name, rec.dim) == ("glove-6b-50d", 50)
+        assert rec.sha256 == hashlib.sha256(glove.table(TOKENS).astype("<f4").tobytes()).hexdigest()
+        assert embeddings.EmbeddingsRecord.from_dict(rec.to_dict()) == rec
+
+    def test_bos_eos_is_fixed_with_the_words_mean_norm(self, glove):
+        again = embeddings.Embeddings(glove.vectors, glove.name)
+        np.testing.assert_array_equal(again.bos_eos(), glove.bos_eos())
+        mean_norm = np.linalg.norm(glove.table(WORDS), axis=1).mean()
+        assert np.linalg.norm(glove.bos_eos()) == pytest.approx(mean_norm, rel=1e-5)
+
+    def test_synonyms_are_closer_than_other_words(self, glove):
+        def cos(a, b):
+            u, v = glove.table([a, b])
+            return u @ v / np.linalg.norm(u) / np.linalg.norm(v)
+
+        assert cos("thrust", "push") > cos("thrust", "red")
+        assert cos("olive", "green") > cos("olive", "pull")
+
+    def test_most_frequent_is_file_order(self, glove):
+        assert glove.most_frequent(3) == ["the", ",", "."]
+
+    def test_missing_words_are_all_listed(self, glove):
+        with pytest.raises(embeddings.MissingWordsError, match=r"no vector for 2 word\(s\): qqqzx, zzqxw") as e:
+            glove.table(["red", "zzqxw", "qqqzx", "zzqxw"])
+        assert e.value.words == ["qqqzx", "zzqxw"]
+
+
+@pytest.fixture(scope="module")
+def small_vectors():
+    rng = np.random.default_rng(0)
+    words = list(WORDS) + ["robot", "cube"]
+    kv = KeyedVectors(vector_size=8)
+    kv.add_vectors(words, rng.normal(size=(len(words), 8)).astype(np.float32))
+    return kv
+
+
+class TestFiles:
+    @pytest.mark.parametrize("fmt, binary, suffix", [("word2vec", False, ".txt"), ("word2vec-binary", True, ".bin")])
+    def test_word2vec_text_and_binary(self, tmp_path, small_vectors, fmt, binary, suffix):
+        path = tmp_path / f"vectors{suffix}"
+        small_vectors.save_word2vec_format(str(path), binary=binary)
+        for chosen in ("auto", fmt):
+            emb = embeddings.load(path, format=chosen)
+            assert emb.dim == 8 and fmt in emb.name
+            np.testing.assert_allclose(emb.table(["robot", "thrust"]), small_vectors[["robot", "thrust"]], rtol=1e-6)
+
+    def test_glove_text_without_header(self, tmp_path, small_vectors):
+        path = tmp_path / "glove.txt"
+        with open(path, "w") as f:
+            for w in small_vectors.index_to_key:
+                f.write(w + " " + " ".join(f"{v:.6f}" for v in small_vectors[w]) + "\n")
+        emb = embeddings.load(path)
+        assert "glove" in emb.name
+        np.testing.assert_allclose(emb.table(["cube"]), small_vectors[["cube"]], atol=1e-6)
+        assert len(embeddings.load(path, limit=5).vectors.index_to_key) == 5
+
+    def test_fasttext_bin_gives_vectors_to_every_word(self, tmp_path):
+        corpus = [["push", "red", "slowly"], ["pull", "green", "fast"], ["slide", "yellow", "swiftly"]] * 20
+        model = FastText(vector_size=6, window=2, min_count=1, epochs=2, seed=1, workers=1)
+        model.build_vocab(corpus)
+        model.train(corpus, total_examples=len(corpus), epochs=2)
+        path = tmp_path / "model.bin"
+        save_facebook_model(model, str(path))
+        emb = embeddings.load(path, format="fasttext")
+        assert emb.dim == 6
+        assert emb.table(TOKENS).shape == (41, 6)  # subword vectors cover unseen words too
+
+    def test_missing_and_unreadable_files_are_named(self, tmp_path):
+        with pytest.raises(FileNotFoundError, match="nope.txt"):
+            embeddings.load(tmp_path / "nope.txt")
+        bad = tmp_path / "bad.txt"
+        bad.write_text("2 3\nred 0.1 0.2\n")
+        with pytest.raises(ValueError, match="bad.txt: cannot be read as word2vec"):
+            embeddings.load(bad)
+        with pytest.raises(ValueError, match="unknown embeddings format 'xml'"):
+            embeddings.load(bad, format="xml")  # type: ignore[arg-type]
