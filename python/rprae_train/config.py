@@ -1,0 +1,90 @@
+"""Model and training settings as small dataclasses, with named presets.
+
+`paper` is the rPRAE paper's setting; `cpu` (the default) is sized to train
+one fold in 15 minutes or less on a 2-core CPU machine.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field, replace
+from typing import Any, Literal
+
+Model = Literal["rprae", "prae"]
+# "alternate": the paper's Algorithm 1; "joint": retrofit and autoencoders on every
+# iteration (the ablation); PRAE has no retrofit layer and always updates the autoencoders.
+Schedule = Literal["alternate", "joint"]
+
+
+@dataclass(frozen=True)
+class ModelConfig:
+    """The network: sizes of every part (units and latent as in the paper's Section IV)."""
+
+    embed_dim: int = 50  # set from the embeddings
+    retrofit: bool = True  # False: PRAE
+    retrofit_hidden: tuple[int, int] = (400, 400)
+    units: int = 500  # LSTM units of each encoder and decoder
+    z_dim: int = 500
+    n_tokens: int = 41  # 40 words + BOS/EOS
+    n_joints: int = 10
+    n_image: int = 10
+    max_steps: int = 50  # generation stops here at the latest
+    stop_threshold: float = 0.5
+    margin: float = 1.0  # of the binding loss
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> ModelConfig:
+        d = dict(d)
+        d["retrofit_hidden"] = tuple(d["retrofit_hidden"])
+        return cls(**d)
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """How to train: Algorithm 1's schedule, optimizer, batch and length."""
+
+    iterations: int = 17_300
+    batch: int = 120
+    lr: float = 1e-3
+    n_ini: int = 1  # Algorithm 1: autoencoders only for the first n_ini iterations
+    n_ch: int = 100  # then switch between retrofit and autoencoders every n_ch iterations
+    schedule: Schedule = "alternate"
+    checkpoint_every: int = 500
+    threads: int = 1  # torch threads; folds run as parallel processes instead
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> TrainConfig:
+        return cls(**d)
+
+
+@dataclass(frozen=True)
+class Preset:
+    name: str
+    model: ModelConfig = field(default_factory=ModelConfig)
+    train: TrainConfig = field(default_factory=TrainConfig)
+
+
+PRESETS: dict[str, Preset] = {
+    # Section IV of the paper: 500 units, z = 500, 100 epochs of 173 batches of 120.
+    "paper": Preset("paper"),
+    "cpu": Preset("cpu", ModelConfig(units=100, z_dim=100), TrainConfig(iterations=6000)),
+    # For tests: seconds, not minutes.
+    "tiny": Preset("tiny", ModelConfig(units=16, z_dim=16, retrofit_hidden=(32, 32)), TrainConfig(iterations=20, batch=16, n_ch=5, checkpoint_every=5)),
+}
+DEFAULT_PRESET = "cpu"
+
+
+def preset(name: str, *, model: Model = "rprae", embed_dim: int | None = None, **train_overrides: Any) -> Preset:
+    """A named preset for rPRAE or PRAE, with the embeddings' dimension and any TrainConfig field overridden."""
+    if name not in PRESETS:
+        raise ValueError(f"unknown preset {name!r}; choose from {', '.join(PRESETS)}")
+    if model not in ("rprae", "prae"):
+        raise ValueError(f"model must be 'rprae' or 'prae', got {model!r}")
+    p = PRESETS[name]
+    m = replace(p.model, retrofit=model == "rprae", **({"embed_dim": embed_dim} if embed_dim else {}))
+    return Preset(p.name, m, replace(p.train, **train_overrides))

@@ -1,0 +1,57 @@
+"""The training objective: description cross-entropy, joint MSE, end-of-action BCE, and the binding loss (Eq. 3)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+import torch.nn.functional as F
+
+from rprae_train.model import BOS_EOS_ID, RPRAE
+
+
+@dataclass
+class Batch:
+    """B pairs: joints (B, T, 10) zero-padded, lengths (B,), image (B, 10), words (B, 3) token ids, pattern (B,)."""
+
+    joints: torch.Tensor
+    lengths: torch.Tensor
+    image: torch.Tensor
+    words: torch.Tensor
+    pattern: torch.Tensor
+
+
+def binding(z_act: torch.Tensor, z_dsc: torch.Tensor, same: torch.Tensor, margin: float) -> torch.Tensor:
+    """Eq. 3, averaged: each pair closer than every unpaired combination by `margin`, plus the pairs' distance.
+
+    z_act, z_dsc (B, Z); `same` (B, B) marks combinations that are not unpaired
+    (the same action pattern and description groups; the diagonal).
+    """
+    dist = torch.cdist(z_act, z_dsc)  # (B, B): action i against description j
+    paired = dist.diagonal()
+    unpaired = ~same
+    n = unpaired.sum().clamp(min=1)
+    by_description = F.relu(paired[None, :] - dist + margin)[unpaired].sum() / n
+    by_action = F.relu(paired[:, None] - dist + margin)[unpaired].sum() / n
+    return by_description + by_action + paired.mean()
+
+
+def compute(model: RPRAE, batch: Batch) -> dict[str, torch.Tensor]:
+    """The four losses of one batch; 'total' is their sum."""
+    table = model.token_table()
+    z_dsc = model.encode_description(batch.words, table)
+    targets = torch.cat([batch.words, torch.full_like(batch.words[:, :1], BOS_EOS_ID)], dim=1)
+    logits = model.description.decode(z_dsc, table, targets=targets)
+    description = F.cross_entropy(logits.reshape(-1, logits.shape[-1]), targets.reshape(-1))
+
+    steps = batch.joints.shape[1]
+    z_act = model.action.encode(batch.joints, batch.image, batch.lengths)
+    joints, stop_logits = model.action.decode(z_act, batch.joints[:, 0], batch.image, steps)
+    t = torch.arange(steps, device=joints.device)[None, :]
+    rows = (t >= 1) & (t < batch.lengths[:, None])  # generated rows that exist in the recording
+    action = ((joints - batch.joints) ** 2)[rows].mean()
+    stop = F.binary_cross_entropy_with_logits(stop_logits[:, 1:], (t[:, 1:] >= batch.lengths[:, None] - 1).float())
+
+    same = batch.pattern[:, None] == batch.pattern[None, :]
+    bind = binding(z_act, z_dsc, same, model.cfg.margin)
+    return {"description": description, "action": action, "stop": stop, "binding": bind, "total": description + action + stop + bind}

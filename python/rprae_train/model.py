@@ -1,0 +1,180 @@
+"""rPRAE and PRAE in PyTorch.
+
+Two recurrent autoencoders bound in one latent space:
+
+- the description RAE encodes ``<BOS> w1 w2 w3 <EOS>`` (retrofitted word
+  embeddings, biLSTM) into z_dsc and decodes words with an LSTM whose input
+  is the retrofitted embedding of the previous word (the target word while
+  training, its own choice when generating), softmax over all 41 tokens;
+- the action RAE encodes joints + the initial image at every step (biLSTM)
+  into z_act and decodes joints with an LSTM fed its own previous joints and
+  the initial image, from the initial posture, with an end-of-action output
+  per step.
+
+The retrofit layer (3 fully connected tanh layers) maps the pre-trained
+embeddings of the 41 tokens into embodied ones; PRAE uses them unchanged.
+Departures from the paper: the decoders are unidirectional (a biLSTM cannot
+generate step by step), and the action decoder has the end-of-action output.
+Shapes: B batch, T steps, E embedding dimension, U units, Z latent.
+"""
+
+from __future__ import annotations
+
+import torch
+from torch import nn
+
+from rprae_train.config import ModelConfig
+from rprae_train.synonyms import TOKENS, BOS_EOS
+
+BOS_EOS_ID = TOKENS.index(BOS_EOS)
+DESCRIPTION_LENGTH = 5  # <BOS> verb adjective adverb <EOS>
+
+
+class Retrofit(nn.Module):
+    """(…, E) pre-trained -> (…, E) embodied: three tanh layers E -> 400 -> 400 -> E."""
+
+    def __init__(self, dim: int, hidden: tuple[int, int]) -> None:
+        super().__init__()
+        sizes = (dim, *hidden, dim)
+        self.layers = nn.Sequential(*(m for a, b in zip(sizes, sizes[1:]) for m in (nn.Linear(a, b), nn.Tanh())))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.layers(x)
+
+
+class _Encoder(nn.Module):
+    """biLSTM over (B, T, F) with per-sequence lengths -> z (B, Z), from the final h of both directions.
+
+    The two directions are two LSTMs over the padded batch, the backward one
+    over each sequence reversed within its length: packed sequences would be
+    the textbook way, but their backward pass on the CPU costs a full-size
+    gradient per time step (most of an iteration here).
+    """
+
+    def __init__(self, features: int, units: int, z_dim: int) -> None:
+        super().__init__()
+        self.forward_lstm = nn.LSTM(features, units, batch_first=True)
+        self.backward_lstm = nn.LSTM(features, units, batch_first=True)
+        self.to_z = nn.Linear(2 * units, z_dim)
+
+    def forward(self, x: torch.Tensor, lengths: torch.Tensor) -> torch.Tensor:
+        t = torch.arange(x.shape[1], device=x.device)[None, :]
+        last = (lengths - 1)[:, None]
+        reverse = torch.where(t <= last, last - t, t)  # (B, T): reverses each sequence's valid part
+        backward_x = x.gather(1, reverse[:, :, None].expand(-1, -1, x.shape[2]))
+        rows = torch.arange(x.shape[0], device=x.device)
+        h_fwd = self.forward_lstm(x)[0][rows, lengths - 1]
+        h_bwd = self.backward_lstm(backward_x)[0][rows, lengths - 1]
+        return self.to_z(torch.cat([h_fwd, h_bwd], dim=1))
+
+
+class _InitialState(nn.Module):
+    """z (B, Z) -> the decoder's initial (h, c), each (B, U)."""
+
+    def __init__(self, z_dim: int, units: int) -> None:
+        super().__init__()
+        self.fc = nn.Linear(z_dim, 2 * units)
+
+    def forward(self, z: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        h, c = self.fc(z).chunk(2, dim=1)
+        return h.contiguous(), c.contiguous()
+
+
+class DescriptionRAE(nn.Module):
+    def __init__(self, cfg: ModelConfig) -> None:
+        super().__init__()
+        self.encoder = _Encoder(cfg.embed_dim, cfg.units, cfg.z_dim)
+        self.init_state = _InitialState(cfg.z_dim, cfg.units)
+        self.decoder = nn.LSTMCell(cfg.embed_dim, cfg.units)
+        self.out = nn.Linear(cfg.units, cfg.n_tokens)
+
+    def encode(self, words: torch.Tensor) -> torch.Tensor:
+        """(B, 5, E) retrofitted embeddings -> z_dsc (B, Z)."""
+        lengths = torch.full((words.shape[0],), words.shape[1], dtype=torch.long, device=words.device)
+        return self.encoder(words, lengths)
+
+    def decode(self, z: torch.Tensor, table: torch.Tensor, targets: torch.Tensor | None = None, steps: int = 4) -> torch.Tensor:
+        """Logits (B, steps, 41). `table` (41, E) holds the retrofitted token embeddings;
+        with `targets` (B, steps) the previous target word is fed back, else the argmax."""
+        h, c = self.init_state(z)
+        prev = table[BOS_EOS_ID].expand(z.shape[0], -1)
+        logits = []
+        for t in range(steps):
+            h, c = self.decoder(prev, (h, c))
+            step = self.out(h)
+            logits.append(step)
+            prev = table[targets[:, t] if targets is not None else step.argmax(dim=1)]
+        return torch.stack(logits, dim=1)
+
+
+class ActionRAE(nn.Module):
+    def __init__(self, cfg: ModelConfig) -> None:
+        super().__init__()
+        features = cfg.n_joints + cfg.n_image
+        self.encoder = _Encoder(features, cfg.units, cfg.z_dim)
+        self.init_state = _InitialState(cfg.z_dim, cfg.units)
+        self.decoder = nn.LSTMCell(features, cfg.units)
+        self.out = nn.Linear(cfg.units, cfg.n_joints)
+        self.stop = nn.Linear(cfg.units, 1)
+
+    def encode(self, joints: torch.Tensor, image: torch.Tensor, lengths: torch.Tensor) -> torch.Tensor:
+        """joints (B, T, 10), image (B, 10) fed at every step, lengths (B,) -> z_act (B, Z)."""
+        x = torch.cat([joints, image[:, None, :].expand(-1, joints.shape[1], -1)], dim=2)
+        return self.encoder(x, lengths)
+
+    def decode(self, z: torch.Tensor, start: torch.Tensor, image: torch.Tensor, steps: int) -> tuple[torch.Tensor, torch.Tensor]:
+        """From the initial posture `start` (B, 10), each step fed its own previous joints:
+        joints (B, steps, 10) with row 0 = start, and stop logits (B, steps) (index 0 unused, 0)."""
+        h, c = self.init_state(z)
+        prev, rows, stops = start, [start], [torch.zeros_like(start[:, 0])]
+        for _ in range(1, steps):
+            h, c = self.decoder(torch.cat([prev, image], dim=1), (h, c))
+            prev = torch.tanh(self.out(h))
+            rows.append(prev)
+            stops.append(self.stop(h)[:, 0])
+        return torch.stack(rows, dim=1), torch.stack(stops, dim=1)
+
+
+class RPRAE(nn.Module):
+    """The whole model; `cfg.retrofit=False` makes it PRAE."""
+
+    def __init__(self, cfg: ModelConfig, token_vectors: torch.Tensor) -> None:
+        super().__init__()
+        if token_vectors.shape != (cfg.n_tokens, cfg.embed_dim):
+            raise ValueError(f"token_vectors must be ({cfg.n_tokens}, {cfg.embed_dim}), got {tuple(token_vectors.shape)}")
+        self.cfg = cfg
+        self.register_buffer("token_vectors", token_vectors.float().clone())
+        self.retrofit = Retrofit(cfg.embed_dim, cfg.retrofit_hidden) if cfg.retrofit else None
+        self.description = DescriptionRAE(cfg)
+        self.action = ActionRAE(cfg)
+
+    def autoencoder_parameters(self) -> list[nn.Parameter]:
+        return [*self.description.parameters(), *self.action.parameters()]
+
+    def embed(self, vectors: torch.Tensor) -> torch.Tensor:
+        """Pre-trained (…, E) -> what the description RAE sees (retrofitted for rPRAE)."""
+        return self.retrofit(vectors) if self.retrofit is not None else vectors
+
+    def token_table(self) -> torch.Tensor:
+        """(41, E) embeddings of the tokens as the description RAE sees them."""
+        return self.embed(self.token_vectors)
+
+    def encode_description(self, words: torch.Tensor, table: torch.Tensor | None = None) -> torch.Tensor:
+        """words (B, 3) token ids -> z_dsc (B, Z)."""
+        table = self.token_table() if table is None else table
+        bos = torch.full_like(words[:, :1], BOS_EOS_ID)
+        return self.description.encode(table[torch.cat([bos, words, bos], dim=1)])
+
+    def describe(self, z: torch.Tensor) -> torch.Tensor:
+        """z (B, Z) -> token ids (B, 4): three words and, when right, BOS/EOS."""
+        return self.description.decode(z, self.token_table()).argmax(dim=2)
+
+    def act(self, z: torch.Tensor, start: torch.Tensor, image: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """z (B, Z) -> joints (B, max_steps, 10) and lengths (B,): rows up to the first
+        stop probability >= threshold (the initial posture counts), at most max_steps."""
+        joints, stops = self.action.decode(z, start, image, self.cfg.max_steps)
+        stop = torch.sigmoid(stops) >= self.cfg.stop_threshold
+        stop[:, 0] = False
+        stop[:, -1] = True
+        lengths = stop.float().argmax(dim=1) + 1
+        return joints, lengths

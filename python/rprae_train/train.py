@@ -1,0 +1,195 @@
+"""Training one model on one fold: the paper's Algorithm 1, resumable and deterministic for a seed.
+
+Algorithm 1: on iteration i the autoencoders are updated when
+``i < n_ini or int((i - n_ini) / n_ch) % 2 == 1``, else the retrofit layer,
+each by its own Adam optimizer so that a frozen part does not move through
+momentum. PRAE (no retrofit) updates the autoencoders on every iteration;
+the "joint" schedule (an ablation) updates both on every iteration.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from rprae_train import checkpoint, losses
+from rprae_train.config import Preset, TrainConfig
+from rprae_train.data import Sequence
+from rprae_train.embeddings import Embeddings
+from rprae_train.folds import Fold
+from rprae_train.model import RPRAE
+from rprae_train.synonyms import TOKENS
+
+LOSSES = ("description", "action", "stop", "binding", "total")
+
+
+def updates(i: int, cfg: TrainConfig, has_retrofit: bool) -> tuple[bool, bool]:
+    """(autoencoders, retrofit): which parts iteration i updates."""
+    if not has_retrofit:
+        return True, False
+    if cfg.schedule == "joint":
+        return True, True
+    ae = i < cfg.n_ini or int((i - cfg.n_ini) / cfg.n_ch) % 2 == 1
+    return ae, not ae
+
+
+class PairData:
+    """One fold's training pairs as tensors; `batch(idx)` gathers a Batch."""
+
+    def __init__(self, sequences: list[Sequence], fold: Fold) -> None:
+        pairs = fold.training_pairs(sequences)
+        if not pairs:
+            raise ValueError(f"fold {fold.k} has no training pairs: are there training actions in the data?")
+        steps = max(len(s.joints) for s in sequences)
+        self.joints = torch.zeros(len(sequences), steps, sequences[0].joints.shape[1])
+        for k, s in enumerate(sequences):
+            self.joints[k, : len(s.joints)] = torch.from_numpy(s.joints)
+        self.lengths = torch.tensor([len(s.joints) for s in sequences])
+        self.image = torch.from_numpy(np.stack([s.image for s in sequences]))
+        self.pattern = torch.tensor([s.pattern for s in sequences])
+        self.pair_seq = torch.tensor([i for i, _ in pairs])
+        self.pair_words = torch.tensor([[TOKENS.index(w) for w in d] for _, d in pairs])
+
+    def __len__(self) -> int:
+        return len(self.pair_seq)
+
+    def batch(self, idx: np.ndarray) -> losses.Batch:
+        seq = self.pair_seq[idx]
+        steps = int(self.lengths[seq].max())
+        return losses.Batch(self.joints[seq, :steps], self.lengths[seq], self.image[seq], self.pair_words[idx], self.pattern[seq])
+
+
+@dataclass
+class Run:
+    """What identifies a training run; stored in its checkpoint."""
+
+    model: str  # "rprae" or "prae"
+    preset: Preset
+    fold: int
+    seed: int
+    embeddings: Embeddings
+
+
+class Trainer:
+    def __init__(self, run: Run, sequences: list[Sequence]) -> None:
+        self.run = run
+        self.cfg = run.preset.train
+        torch.set_num_threads(self.cfg.threads)
+        torch.use_deterministic_algorithms(True)
+        # Its default NaN-filling of every new tensor cost 80% of an iteration; results do not depend on it.
+        torch.utils.deterministic.fill_uninitialized_memory = False  # type: ignore[attr-defined]
+        torch.manual_seed(run.seed)
+        self.data = PairData(sequences, Fold(run.fold))
+        vectors = torch.from_numpy(run.embeddings.table(TOKENS))
+        self.model = RPRAE(run.preset.model, vectors)
+        self.opt_ae = torch.optim.Adam(self.model.autoencoder_parameters(), lr=self.cfg.lr)
+        self.opt_rf = torch.optim.Adam(self.model.retrofit.parameters(), lr=self.cfg.lr) if self.model.retrofit else None
+        self.rng = np.random.default_rng(run.seed)
+        self.iteration = 0
+
+    def sample(self) -> np.ndarray:
+        return self.rng.integers(0, len(self.data), size=self.cfg.batch)
+
+    def step(self) -> dict[str, float]:
+        """One iteration of Algorithm 1; returns its losses."""
+        ae, rf = updates(self.iteration, self.cfg, self.opt_rf is not None)
+        self.model.train()
+        out = losses.compute(self.model, self.data.batch(self.sample()))
+        self.opt_ae.zero_grad(set_to_none=True)
+        if self.opt_rf is not None:
+            self.opt_rf.zero_grad(set_to_none=True)
+        out["total"].backward()
+        if ae:
+            self.opt_ae.step()
+        if rf and self.opt_rf is not None:
+            self.opt_rf.step()
+        self.iteration += 1
+        return {k: float(v.detach()) for k, v in out.items()}
+
+    def state(self) -> dict[str, Any]:
+        return {
+            "model": self.run.model,
+            "preset": self.run.preset.name,
+            "fold": self.run.fold,
+            "seed": self.run.seed,
+            "model_config": self.run.preset.model.to_dict(),
+            "train_config": self.cfg.to_dict(),
+            "vocabulary": list(TOKENS),
+            "embeddings": self.run.embeddings.record().to_dict(),
+            "model_state": self.model.state_dict(),
+            "optimizers": {"autoencoders": self.opt_ae.state_dict(), "retrofit": self.opt_rf.state_dict() if self.opt_rf else None},
+            "sampler": _plain(self.rng.bit_generator.state),
+            "iteration": self.iteration,
+            "finished": self.iteration >= self.cfg.iterations,
+        }
+
+    def restore(self, state: dict[str, Any]) -> None:
+        mine = self.state()
+        for key in ("model", "preset", "fold", "seed", "model_config", "train_config", "embeddings"):
+            if state[key] != mine[key]:
+                raise ValueError(f"cannot resume: the checkpoint's {key} is {state[key]!r}, this run's is {mine[key]!r}")
+        self.model.load_state_dict(state["model_state"])
+        self.opt_ae.load_state_dict(state["optimizers"]["autoencoders"])
+        if self.opt_rf is not None:
+            self.opt_rf.load_state_dict(state["optimizers"]["retrofit"])
+        self.rng.bit_generator.state = state["sampler"]
+        self.iteration = int(state["iteration"])
+
+
+def _plain(state: dict[str, Any]) -> dict[str, Any]:
+    """numpy's generator state with plain ints, as weights_only loading requires."""
+    return json.loads(json.dumps(state, default=int))
+
+
+def train(run: Run, sequences: list[Sequence], out: Path, *, resume: bool = False, progress: bool = True) -> Path:
+    """Train to the preset's iteration count; returns the checkpoint path (out/checkpoint.pt).
+
+    out/log.jsonl gets one line per iteration; a checkpoint is written every
+    `checkpoint_every` iterations and at the end. With `resume`, an existing
+    checkpoint is continued (the log is cut back to it).
+    """
+    from tqdm import tqdm
+
+    trainer = Trainer(run, sequences)
+    ckpt, log = out / "checkpoint.pt", out / "log.jsonl"
+    if ckpt.exists():
+        if not resume:
+            raise FileExistsError(f"{ckpt} exists: pass resume to continue it, or choose another output folder")
+        trainer.restore(checkpoint.read(ckpt))
+        _cut_log(log, trainer.iteration)
+    elif log.exists():
+        log.unlink()
+    out.mkdir(parents=True, exist_ok=True)
+    total = trainer.cfg.iterations
+    bar = tqdm(total=total, initial=trainer.iteration, desc=f"{run.model} fold {run.fold}", disable=not progress, dynamic_ncols=True)
+    with open(log, "a") as f:
+        while trainer.iteration < total:
+            start = time.perf_counter()
+            values = trainer.step()
+            f.write(json.dumps({"iteration": trainer.iteration, **values, "seconds": time.perf_counter() - start}) + "\n")
+            bar.update(1)
+            bar.set_postfix(dsc=f"{values['description']:.3f}", act=f"{values['action']:.4f}", bind=f"{values['binding']:.3f}")
+            if trainer.iteration % trainer.cfg.checkpoint_every == 0 or trainer.iteration == total:
+                f.flush()
+                os.fsync(f.fileno())
+                checkpoint.save(ckpt, trainer.state())
+    bar.close()
+    if not ckpt.exists():  # zero iterations requested
+        checkpoint.save(ckpt, trainer.state())
+    return ckpt
+
+
+def _cut_log(log: Path, iteration: int) -> None:
+    if not log.exists():
+        return
+    keep = [line for line in log.read_text().splitlines() if line and json.loads(line)["iteration"] <= iteration]
+    tmp = log.with_name(log.name + ".tmp")
+    tmp.write_text("".join(line + "\n" for line in keep))
+    os.replace(tmp, log)
