@@ -86,5 +86,7 @@ def preset(name: str, *, model: Model = "rprae", embed_dim: int | None = None, *
     if model not in ("rprae", "prae"):
         raise ValueError(f"model must be 'rprae' or 'prae', got {model!r}")
     p = PRESETS[name]
-    m = replace(p.model, retrofit=model == "rprae", **({"embed_dim": embed_dim} if embed_dim else {}))
+    m = replace(p.model, retrofit=model == "rprae")
+    if embed_dim is not None:
+        m = replace(m, embed_dim=embed_dim)
     return Preset(p.name, m, replace(p.train, **train_overrides))

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import torch
 import torch.nn.functional as F
+from torch.profiler import record_function
 
 from rprae_train.model import BOS_EOS_ID, RPRAE
 
@@ -37,21 +38,24 @@ def binding(z_act: torch.Tensor, z_dsc: torch.Tensor, same: torch.Tensor, margin
 
 
 def compute(model: RPRAE, batch: Batch) -> dict[str, torch.Tensor]:
-    """The four losses of one batch; 'total' is their sum."""
-    table = model.token_table()
-    z_dsc = model.encode_description(batch.words, table)
-    targets = torch.cat([batch.words, torch.full_like(batch.words[:, :1], BOS_EOS_ID)], dim=1)
-    logits = model.description.decode(z_dsc, table, targets=targets)
-    description = F.cross_entropy(logits.reshape(-1, logits.shape[-1]), targets.reshape(-1))
+    """The four losses of one batch; 'total' is their sum. Profiler labels name the parts."""
+    with record_function("description forward"):
+        table = model.token_table()
+        z_dsc = model.encode_description(batch.words, table)
+        targets = torch.cat([batch.words, torch.full_like(batch.words[:, :1], BOS_EOS_ID)], dim=1)
+        logits = model.description.decode(z_dsc, table, targets=targets)
+        description = F.cross_entropy(logits.reshape(-1, logits.shape[-1]), targets.reshape(-1))
 
-    steps = batch.joints.shape[1]
-    z_act = model.action.encode(batch.joints, batch.image, batch.lengths)
-    joints, stop_logits = model.action.decode(z_act, batch.joints[:, 0], batch.image, steps)
-    t = torch.arange(steps, device=joints.device)[None, :]
-    rows = (t >= 1) & (t < batch.lengths[:, None])  # generated rows that exist in the recording
-    action = ((joints - batch.joints) ** 2)[rows].mean()
-    stop = F.binary_cross_entropy_with_logits(stop_logits[:, 1:], (t[:, 1:] >= batch.lengths[:, None] - 1).float())
+    with record_function("action forward"):
+        steps = batch.joints.shape[1]
+        z_act = model.action.encode(batch.joints, batch.image, batch.lengths)
+        joints, stop_logits = model.action.decode(z_act, batch.joints[:, 0], batch.image, steps)
+        t = torch.arange(steps, device=joints.device)[None, :]
+        rows = (t >= 1) & (t < batch.lengths[:, None])  # generated rows that exist in the recording
+        action = ((joints - batch.joints) ** 2)[rows].mean()
+        stop = F.binary_cross_entropy_with_logits(stop_logits[:, 1:], (t[:, 1:] >= batch.lengths[:, None] - 1).float())
 
-    same = batch.pattern[:, None] == batch.pattern[None, :]
-    bind = binding(z_act, z_dsc, same, model.cfg.margin)
+    with record_function("binding forward"):
+        same = batch.pattern[:, None] == batch.pattern[None, :]
+        bind = binding(z_act, z_dsc, same, model.cfg.margin)
     return {"description": description, "action": action, "stop": stop, "binding": bind, "total": description + action + stop + bind}

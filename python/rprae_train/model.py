@@ -39,7 +39,8 @@ class Retrofit(nn.Module):
         self.layers = nn.Sequential(*(m for a, b in zip(sizes, sizes[1:]) for m in (nn.Linear(a, b), nn.Tanh())))
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        return self.layers(x)
+        out: torch.Tensor = self.layers(x)
+        return out
 
 
 class _Encoder(nn.Module):
@@ -65,7 +66,8 @@ class _Encoder(nn.Module):
         rows = torch.arange(x.shape[0], device=x.device)
         h_fwd = self.forward_lstm(x)[0][rows, lengths - 1]
         h_bwd = self.backward_lstm(backward_x)[0][rows, lengths - 1]
-        return self.to_z(torch.cat([h_fwd, h_bwd], dim=1))
+        z: torch.Tensor = self.to_z(torch.cat([h_fwd, h_bwd], dim=1))
+        return z
 
 
 class _InitialState(nn.Module):
@@ -91,7 +93,8 @@ class DescriptionRAE(nn.Module):
     def encode(self, words: torch.Tensor) -> torch.Tensor:
         """(B, 5, E) retrofitted embeddings -> z_dsc (B, Z)."""
         lengths = torch.full((words.shape[0],), words.shape[1], dtype=torch.long, device=words.device)
-        return self.encoder(words, lengths)
+        z: torch.Tensor = self.encoder(words, lengths)
+        return z
 
     def decode(self, z: torch.Tensor, table: torch.Tensor, targets: torch.Tensor | None = None, steps: int = 4) -> torch.Tensor:
         """Logits (B, steps, 41). `table` (41, E) holds the retrofitted token embeddings;
@@ -120,7 +123,8 @@ class ActionRAE(nn.Module):
     def encode(self, joints: torch.Tensor, image: torch.Tensor, lengths: torch.Tensor) -> torch.Tensor:
         """joints (B, T, 10), image (B, 10) fed at every step, lengths (B,) -> z_act (B, Z)."""
         x = torch.cat([joints, image[:, None, :].expand(-1, joints.shape[1], -1)], dim=2)
-        return self.encoder(x, lengths)
+        z: torch.Tensor = self.encoder(x, lengths)
+        return z
 
     def decode(self, z: torch.Tensor, start: torch.Tensor, image: torch.Tensor, steps: int) -> tuple[torch.Tensor, torch.Tensor]:
         """From the initial posture `start` (B, 10), each step fed its own previous joints:
@@ -138,6 +142,8 @@ class ActionRAE(nn.Module):
 class RPRAE(nn.Module):
     """The whole model; `cfg.retrofit=False` makes it PRAE."""
 
+    token_vectors: torch.Tensor  # (41, E) pre-trained vectors of the tokens, a buffer
+
     def __init__(self, cfg: ModelConfig, token_vectors: torch.Tensor) -> None:
         super().__init__()
         if token_vectors.shape != (cfg.n_tokens, cfg.embed_dim):
@@ -153,7 +159,10 @@ class RPRAE(nn.Module):
 
     def embed(self, vectors: torch.Tensor) -> torch.Tensor:
         """Pre-trained (…, E) -> what the description RAE sees (retrofitted for rPRAE)."""
-        return self.retrofit(vectors) if self.retrofit is not None else vectors
+        if self.retrofit is None:
+            return vectors
+        out: torch.Tensor = self.retrofit(vectors)
+        return out
 
     def token_table(self) -> torch.Tensor:
         """(41, E) embeddings of the tokens as the description RAE sees them."""

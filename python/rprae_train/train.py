@@ -12,12 +12,14 @@ from __future__ import annotations
 import json
 import os
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import torch
+from torch.profiler import record_function
 
 from rprae_train import checkpoint, losses
 from rprae_train.config import Preset, TrainConfig
@@ -101,15 +103,19 @@ class Trainer:
         """One iteration of Algorithm 1; returns its losses."""
         ae, rf = updates(self.iteration, self.cfg, self.opt_rf is not None)
         self.model.train()
-        out = losses.compute(self.model, self.data.batch(self.sample()))
+        with record_function("batch"):
+            batch = self.data.batch(self.sample())
+        out = losses.compute(self.model, batch)
         self.opt_ae.zero_grad(set_to_none=True)
         if self.opt_rf is not None:
             self.opt_rf.zero_grad(set_to_none=True)
-        out["total"].backward()
-        if ae:
-            self.opt_ae.step()
-        if rf and self.opt_rf is not None:
-            self.opt_rf.step()
+        with record_function("backward"):
+            torch.autograd.backward(out["total"])
+        with record_function("optimizer"):
+            if ae:
+                self.opt_ae.step()
+            if rf and self.opt_rf is not None:
+                self.opt_rf.step()
         self.iteration += 1
         return {k: float(v.detach()) for k, v in out.items()}
 
@@ -143,9 +149,10 @@ class Trainer:
         self.iteration = int(state["iteration"])
 
 
-def _plain(state: dict[str, Any]) -> dict[str, Any]:
+def _plain(state: Mapping[str, Any]) -> dict[str, Any]:
     """numpy's generator state with plain ints, as weights_only loading requires."""
-    return json.loads(json.dumps(state, default=int))
+    plain: dict[str, Any] = json.loads(json.dumps(state, default=int))
+    return plain
 
 
 def train(run: Run, sequences: list[Sequence], out: Path, *, resume: bool = False, progress: bool = True) -> Path:
@@ -161,7 +168,7 @@ def train(run: Run, sequences: list[Sequence], out: Path, *, resume: bool = Fals
     ckpt, log = out / "checkpoint.pt", out / "log.jsonl"
     if ckpt.exists():
         if not resume:
-            raise FileExistsError(f"{ckpt} exists: pass resume to continue it, or choose another output folder")
+            raise FileExistsError(f"{ckpt} exists: resume it (--resume) or choose another output folder")
         trainer.restore(checkpoint.read(ckpt))
         _cut_log(log, trainer.iteration)
     elif log.exists():

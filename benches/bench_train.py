@@ -1,0 +1,76 @@
+"""Milliseconds per training iteration for each preset, and where the time goes, on the real NAO data.
+
+    python benches/bench_train.py [--data PATH] [--presets tiny,cpu,paper] [--threads 1,2]
+    python benches/bench_train.py --quick        # tiny preset, a few iterations (run by the tests)
+
+Each preset trains rPRAE on fold 1 with GloVe 6B 50d; after two warm-up
+iterations, the median of the timed iterations is reported, then one profiled
+iteration splits it into the parts labelled in rprae_train (batch, the three
+forward parts, backward, optimizer). The paper preset's full fold
+(17,300 iterations) and the five-fold reproduction of rPRAE and PRAE
+(2 models x 5 folds) are extrapolated from the per-iteration figure.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import time
+from pathlib import Path
+
+os.environ.setdefault("KINETO_LOG_LEVEL", "5")  # the profiler's own start/stop chatter
+
+import torch  # noqa: E402
+from torch.profiler import ProfilerActivity, profile  # noqa: E402
+
+from rprae_train import config, data, embeddings, train  # noqa: E402
+
+PARTS = ("batch", "description forward", "action forward", "binding forward", "backward", "optimizer")
+
+
+def measure(preset: str, threads: int, sequences, emb, iterations: int) -> dict[str, float]:
+    p = config.preset(preset, embed_dim=emb.dim, threads=threads)
+    t = train.Trainer(train.Run("rprae", p, 1, 0, emb), sequences)
+    torch.set_num_threads(threads)
+    for _ in range(2):
+        t.step()
+    times = []
+    for _ in range(iterations):
+        start = time.perf_counter()
+        t.step()
+        times.append(time.perf_counter() - start)
+    with profile(activities=[ProfilerActivity.CPU]) as prof:
+        t.step()
+    parts = {e.key: e.cpu_time_total / 1000 for e in prof.key_averages() if e.key in PARTS}
+    return {"ms": statistics.median(times) * 1000, **{k: parts.get(k, 0.0) for k in PARTS}, "iterations": p.train.iterations}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--data", default=os.environ.get("RPRAE_DATA", str(Path(__file__).resolve().parents[2] / "shared" / "datasets" / "prae_nao")))
+    ap.add_argument("--presets", default="tiny,cpu,paper")
+    ap.add_argument("--threads", default="1,2")
+    ap.add_argument("--quick", action="store_true")
+    args = ap.parse_args()
+    presets = ["tiny"] if args.quick else args.presets.split(",")
+    threads = [1] if args.quick else [int(t) for t in args.threads.split(",")]
+    sequences, emb = data.load(args.data), embeddings.load()
+    print(f"rPRAE training iteration on the NAO data (fold 1, batch per preset, GloVe 6B 50d); torch {torch.__version__}, {os.cpu_count()} CPUs")
+    print()
+    print("| preset | threads | ms / iteration | " + " | ".join(PARTS) + " | one fold | 2 models x 5 folds |")
+    print("|---|---|---|" + "---|" * len(PARTS) + "---|---|")
+    for name in presets:
+        for th in threads:
+            n = 3 if args.quick else (5 if name == "paper" else 20)
+            r = measure(name, th, sequences, emb, n)
+            fold_min = r["ms"] * r["iterations"] / 60_000
+            parts = " | ".join(f"{r[k]:.1f}" for k in PARTS)
+            print(f"| {name} | {th} | {r['ms']:.1f} | {parts} | {fold_min:.1f} min | {10 * fold_min / 60:.2f} h |")
+    print()
+    print("Parts are milliseconds of one profiled iteration (profiling adds a little). The last columns assume one process per fold;")
+    print("two folds can run at once on two cores with one thread each.")
+
+
+if __name__ == "__main__":
+    main()

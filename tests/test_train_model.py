@@ -1,0 +1,98 @@
+"""rprae_train.model and rprae_train.losses: shapes, gradients, the binding loss, PRAE."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+
+from rprae_train import losses
+from rprae_train.config import ModelConfig
+from rprae_train.model import BOS_EOS_ID, RPRAE
+
+CFG = ModelConfig(embed_dim=6, units=8, z_dim=5, retrofit_hidden=(7, 7), max_steps=12)
+
+
+def model(retrofit: bool = True) -> RPRAE:
+    torch.manual_seed(0)
+    cfg = ModelConfig(**{**CFG.to_dict(), "retrofit": retrofit})
+    return RPRAE(cfg, torch.randn(41, 6))
+
+
+def batch(b: int = 4) -> losses.Batch:
+    g = torch.Generator().manual_seed(1)
+    lengths = torch.tensor([9, 7, 9, 5])[:b]
+    joints = torch.rand(b, 9, 10, generator=g) * 1.6 - 0.8
+    joints[torch.arange(9)[None, :] >= lengths[:, None]] = 0.0
+    return losses.Batch(joints, lengths, torch.randn(b, 10, generator=g), torch.randint(0, 40, (b, 3), generator=g), torch.tensor([0, 1, 0, 2])[:b])
+
+
+def test_shapes():
+    m, b = model(), batch()
+    z_dsc = m.encode_description(b.words)
+    z_act = m.action.encode(b.joints, b.image, b.lengths)
+    assert z_dsc.shape == z_act.shape == (4, 5)
+    assert m.describe(z_dsc).shape == (4, 4)
+    joints, lengths = m.act(z_act, b.joints[:, 0], b.image)
+    assert joints.shape == (4, 12, 10)
+    assert ((lengths >= 2) & (lengths <= 12)).all()
+    torch.testing.assert_close(joints[:, 0], b.joints[:, 0])
+    assert m.token_table().shape == (41, 6)
+
+
+def test_action_encoding_ignores_padding():
+    m, b = model(), batch()
+    padded = b.joints.clone()
+    padded[1, 7:] = 5.0  # beyond sequence 1's length
+    torch.testing.assert_close(m.action.encode(padded, b.image, b.lengths), m.action.encode(b.joints, b.image, b.lengths))
+
+
+@pytest.mark.parametrize("retrofit", [True, False])
+def test_every_parameter_gets_a_finite_gradient(retrofit):
+    m = model(retrofit)
+    out = losses.compute(m, batch())
+    out["total"].backward()
+    for name, p in m.named_parameters():
+        assert p.grad is not None and torch.isfinite(p.grad).all() and p.grad.abs().sum() > 0, name
+    assert (m.retrofit is not None) == retrofit
+
+
+def test_prae_sees_the_pretrained_embeddings_unchanged():
+    m = model(retrofit=False)
+    torch.testing.assert_close(m.token_table(), m.token_vectors)
+    assert model(retrofit=True).token_table().abs().max() <= 1.0  # tanh output
+
+
+class TestBinding:
+    def test_zero_when_pairs_coincide_and_others_are_far(self):
+        z = torch.tensor([[0.0], [10.0]])
+        assert losses.binding(z, z, torch.eye(2, dtype=torch.bool), 1.0).item() == 0.0
+
+    def test_margin_violations_when_everything_coincides(self):
+        z = torch.zeros(3, 2)
+        assert losses.binding(z, z, torch.eye(3, dtype=torch.bool), 1.0).item() == pytest.approx(2.0)
+
+    def test_same_pattern_combinations_are_not_unpaired(self):
+        z = torch.zeros(2, 2)
+        assert losses.binding(z, z, torch.ones(2, 2, dtype=torch.bool), 1.0).item() == 0.0
+
+    def test_gradcheck(self):
+        za = torch.randn(4, 3, dtype=torch.double, requires_grad=True)
+        zd = torch.randn(4, 3, dtype=torch.double, requires_grad=True)
+        same = torch.eye(4, dtype=torch.bool)
+        assert torch.autograd.gradcheck(lambda a, d: losses.binding(a, d, same, 1.0), (za, zd))
+
+
+def test_description_targets_end_with_bos_eos_and_decoder_is_teacher_forced():
+    m, b = model(), batch()
+    table = m.token_table()
+    z = m.encode_description(b.words, table)
+    targets = torch.cat([b.words, torch.full((4, 1), BOS_EOS_ID)], dim=1)
+    forced = m.description.decode(z, table, targets=targets)
+    free = m.description.decode(z, table)
+    torch.testing.assert_close(forced[:, 0], free[:, 0])  # the first step sees <BOS> either way
+    assert forced.shape == (4, 4, 41)
+
+
+def test_token_vectors_have_the_configured_shape():
+    with pytest.raises(ValueError, match=r"token_vectors must be \(41, 6\), got \(40, 6\)"):
+        RPRAE(CFG, torch.zeros(40, 6))

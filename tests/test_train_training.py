@@ -1,0 +1,172 @@
+"""rprae_train.train: Algorithm 1, frozen parts stay bitwise still, determinism, resume after SIGKILL, real-data learning."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+from gensim.models import KeyedVectors
+
+import fake_nao
+from rprae_train import checkpoint, config, data, embeddings, train
+from rprae_train.synonyms import TOKENS, WORDS, word_set
+
+
+@pytest.fixture(scope="module")
+def small_embeddings(tmp_path_factory) -> tuple[embeddings.Embeddings, Path]:
+    kv = KeyedVectors(vector_size=8)
+    kv.add_vectors(list(WORDS), np.random.default_rng(0).normal(size=(40, 8)).astype(np.float32))
+    path = tmp_path_factory.mktemp("emb") / "small.txt"
+    kv.save_word2vec_format(str(path))
+    return embeddings.load(path), path
+
+
+@pytest.fixture(scope="module")
+def fake_data(tmp_path_factory) -> Path:
+    return fake_nao.write(tmp_path_factory.mktemp("nao"), patterns=(0, 1, 3, 4, 2, 40))
+
+
+def trainer(emb, root, model="rprae", **overrides) -> train.Trainer:
+    p = config.preset("tiny", model=model, embed_dim=emb.dim, **overrides)
+    return train.Trainer(train.Run(model, p, 2, 7, emb), data.load(root))
+
+
+def test_algorithm_1_schedule():
+    cfg = config.TrainConfig(n_ini=1, n_ch=100)
+    ae = [train.updates(i, cfg, True)[0] for i in range(402)]
+    assert ae[0] and not any(ae[1:101]) and all(ae[101:201]) and not any(ae[201:301]) and all(ae[301:401]) and not ae[401]
+    assert all(train.updates(i, cfg, True) == (ae[i], not ae[i]) for i in range(402))
+    assert all(train.updates(i, cfg, False) == (True, False) for i in range(50))  # PRAE
+    joint = config.TrainConfig(schedule="joint")
+    assert all(train.updates(i, joint, True) == (True, True) for i in range(50))
+
+
+def snapshot(module: torch.nn.Module) -> list[torch.Tensor]:
+    return [p.detach().clone() for p in module.parameters()]
+
+
+def test_the_frozen_part_stays_bitwise_unchanged(small_embeddings, fake_data):
+    emb, _ = small_embeddings
+    t = trainer(emb, fake_data, n_ini=1, n_ch=2)
+    for i in range(6):
+        ae, rf = train.updates(t.iteration, t.cfg, True)
+        before_rf, before_ae = snapshot(t.model.retrofit), [p.detach().clone() for p in t.model.autoencoder_parameters()]
+        t.step()
+        after_rf, after_ae = snapshot(t.model.retrofit), t.model.autoencoder_parameters()
+        rf_same = all(torch.equal(a, b) for a, b in zip(before_rf, after_rf))
+        ae_same = all(torch.equal(a, b) for a, b in zip(before_ae, after_ae))
+        assert (rf_same, ae_same) == (not rf, not ae), f"iteration {i}"
+
+
+def test_same_seed_same_weights(small_embeddings, fake_data):
+    emb, _ = small_embeddings
+    a, b = trainer(emb, fake_data), trainer(emb, fake_data)
+    for _ in range(8):
+        a.step(), b.step()
+    for (name, x), y in zip(a.model.state_dict().items(), b.model.state_dict().values()):
+        assert torch.equal(x, y), name
+
+
+def test_checkpoint_rebuilds_the_exact_model(small_embeddings, fake_data, tmp_path):
+    emb, _ = small_embeddings
+    t = trainer(emb, fake_data)
+    t.step()
+    checkpoint.save(tmp_path / "c.pt", t.state())
+    model, meta = checkpoint.load_model(tmp_path / "c.pt")
+    assert (meta["model"], meta["fold"], meta["seed"], meta["iteration"]) == ("rprae", 2, 7, 1)
+    assert meta["embeddings"] == emb.record().to_dict() and meta["vocabulary"] == list(TOKENS)
+    t.model.eval()
+    words = torch.tensor([[0, 15, 30]])
+    torch.testing.assert_close(model.encode_description(words), t.model.encode_description(words), rtol=0, atol=0)
+
+
+def test_bad_checkpoints_are_refused(tmp_path):
+    with pytest.raises(FileNotFoundError, match="checkpoint not found"):
+        checkpoint.read(tmp_path / "none.pt")
+    (tmp_path / "junk.pt").write_bytes(b"not a checkpoint")
+    with pytest.raises(ValueError, match="junk.pt: not a readable checkpoint"):
+        checkpoint.read(tmp_path / "junk.pt")
+    torch.save({"format": 99}, tmp_path / "future.pt")
+    with pytest.raises(ValueError, match="unknown checkpoint format 99"):
+        checkpoint.read(tmp_path / "future.pt")
+
+
+def rprae_train(*args: str) -> subprocess.Popen[str]:
+    return subprocess.Popen([sys.executable, "-m", "rprae_rt.cli", "train", "--quiet", *args], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+
+def finish(p: subprocess.Popen[str], timeout: float = 300) -> tuple[int, str]:
+    _, err = p.communicate(timeout=timeout)
+    return p.returncode, err
+
+
+def test_resume_after_sigkill_gives_the_weights_of_an_uninterrupted_run(small_embeddings, fake_data, tmp_path):
+    _, emb_path = small_embeddings
+    common = ["--data", str(fake_data), "--fold", "3", "--preset", "tiny", "--embeddings", str(emb_path), "--iterations", "400", "--checkpoint-every", "25", "--seed", "5"]
+    full = rprae_train(*common, "--out", str(tmp_path / "full"))
+    killed = rprae_train(*common, "--out", str(tmp_path / "killed"))
+    log = tmp_path / "killed" / "log.jsonl"
+    deadline = time.monotonic() + 120
+    while not (log.exists() and len(log.read_text().splitlines()) >= 120):
+        assert killed.poll() is None and time.monotonic() < deadline, "the run ended before it could be killed"
+        time.sleep(0.02)
+    killed.send_signal(signal.SIGKILL)
+    assert finish(killed)[0] == -signal.SIGKILL
+    partial = checkpoint.read(tmp_path / "killed" / "checkpoint.pt")
+    assert 100 <= partial["iteration"] < 400 and not partial["finished"]
+    rc, err = finish(rprae_train(*common, "--out", str(tmp_path / "killed"), "--resume"))
+    assert rc == 0, err
+    rc, err = finish(full)
+    assert rc == 0, err
+    a = checkpoint.read(tmp_path / "full" / "checkpoint.pt")
+    b = checkpoint.read(tmp_path / "killed" / "checkpoint.pt")
+    assert a["finished"] and b["finished"] and a["iteration"] == b["iteration"] == 400
+    for name, x in a["model_state"].items():
+        assert torch.equal(x, b["model_state"][name]), name
+    iterations = [json.loads(line)["iteration"] for line in log.read_text().splitlines()]
+    assert iterations == list(range(1, 401))
+
+
+def test_existing_output_needs_resume(small_embeddings, fake_data, tmp_path):
+    _, emb_path = small_embeddings
+    args = ["--data", str(fake_data), "--fold", "1", "--preset", "tiny", "--embeddings", str(emb_path), "--iterations", "3", "--out", str(tmp_path)]
+    assert finish(rprae_train(*args))[0] == 0
+    rc, err = finish(rprae_train(*args))
+    assert rc == 2 and "exists: resume it (--resume)" in err
+    rc, err = finish(rprae_train(*args, "--resume", "--seed", "9"))
+    assert rc == 2 and "cannot resume: the checkpoint's seed is 0, this run's is 9" in err
+
+
+@pytest.fixture(scope="module")
+def sequences(nao_data):
+    return data.load(nao_data)
+
+
+@pytest.mark.nao
+class TestRealData:
+    @pytest.mark.parametrize("k", [1, 4])
+    def test_no_batch_and_no_target_contains_a_held_out_word(self, sequences, small_embeddings, k):
+        emb, _ = small_embeddings
+        p = config.preset("tiny", embed_dim=emb.dim, batch=120)
+        t = train.Trainer(train.Run("rprae", p, k, 0, emb), sequences)
+        held_out = {TOKENS.index(w) for w in word_set(k)}
+        for _ in range(200):
+            words = t.data.batch(t.sample()).words
+            assert not set(words.flatten().tolist()) & held_out  # the encoder's input and the decoder's targets
+
+    def test_a_short_run_on_one_fold_learns(self, sequences):
+        emb = embeddings.load()
+        p = config.preset("tiny", embed_dim=emb.dim, iterations=150, batch=32)
+        t = train.Trainer(train.Run("rprae", p, 4, 0, emb), sequences)
+        history = [t.step() for _ in range(150)]
+        first, last = history[:15], history[-15:]
+        for key in ("description", "action", "binding", "total"):
+            assert np.mean([h[key] for h in last]) < 0.9 * np.mean([h[key] for h in first]), key
