@@ -103,3 +103,42 @@ class TestFiles:
             embeddings.load(bad)
         with pytest.raises(ValueError, match="unknown embeddings format 'xml'"):
             embeddings.load(bad, format="xml")  # type: ignore[arg-type]
+
+
+@pytest.fixture(scope="module")
+def full(tmp_path_factory):
+    return embeddings.sentence_encoder(words=200, cache=tmp_path_factory.mktemp("cache"))
+
+
+class TestSentenceEncoder:
+    def test_word_table_of_the_vocabulary_and_frequent_words(self, full):
+        assert full.dim == 384 and full.name == "minilm-l6-v2 (200 words)"
+        assert full.table(TOKENS).shape == (41, 384)
+        assert len(full.vectors.index_to_key) == 240 and full.vectors.index_to_key[:40] == list(WORDS)
+        assert all(w.isalpha() for w in full.vectors.index_to_key)
+
+    def test_synonyms_are_closer_than_words_of_other_kinds(self, full):
+        def cos(a, b):
+            u, v = full.table([a, b])
+            return u @ v / np.linalg.norm(u) / np.linalg.norm(v)
+
+        assert cos("quickly", "fast") > cos("quickly", "red")
+        assert cos("emerald", "green") > cos("emerald", "pull")
+        assert cos("shove", "push") > cos("shove", "yellow")
+
+    def test_pca_reduces_and_the_table_is_cached(self, tmp_path):
+        small = embeddings.sentence_encoder(words=100, dim=12, cache=tmp_path)
+        assert small.dim == 12 and (tmp_path / "minilm-l6-v2-100-12.bin").is_file()
+        table = small.vectors.vectors
+        variances = table.var(axis=0)
+        assert np.all(np.diff(variances) <= 1e-6)  # principal components in decreasing order
+        again = embeddings.sentence_encoder(words=100, dim=12, cache=tmp_path)
+        assert again.record() == small.record()
+
+    def test_spec_names(self, tmp_path, monkeypatch):
+        monkeypatch.setenv(embeddings.CACHE_ENV, str(tmp_path))
+        assert embeddings.load("minilm-l6-v2-pca8", words=50).dim == 8
+        with pytest.raises(ValueError, match="write the reduced dimension as minilm-l6-v2-pca<D>"):
+            embeddings.load("minilm-l6-v2-pcaX")
+        with pytest.raises(ValueError, match=r"PCA dimension must be in 1..90 for a 90 x 384 table, got 500"):
+            embeddings.sentence_encoder(words=50, dim=500, cache=tmp_path)

@@ -72,7 +72,7 @@ def _add_train(sub: Any) -> None:
     p.add_argument("--fold", type=int, required=True, choices=range(1, 6), metavar="K", help="hold word set K (1..5) out")
     p.add_argument("--model", choices=["rprae", "prae"], default="rprae")
     p.add_argument("--preset", default="cpu", help="paper, cpu (default) or tiny")
-    p.add_argument("--embeddings", default="glove-6b-50d", help="glove-6b-50d or the path of a word2vec / GloVe / fastText file")
+    p.add_argument("--embeddings", default="glove-6b-50d", help="glove-6b-50d, minilm-l6-v2, minilm-l6-v2-pca<D>, or the path of a word2vec / GloVe / fastText file")
     p.add_argument("--embeddings-format", default="auto", choices=["auto", "word2vec", "word2vec-binary", "glove", "fasttext"])
     p.add_argument("--out", required=True, help="folder for checkpoint.pt and log.jsonl")
     p.add_argument("--seed", type=int, default=0)
