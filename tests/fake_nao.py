@@ -38,3 +38,15 @@ def write(root: Path, patterns=(0, 1, 2, 40), sessions=("171107", "180110"), see
                 d.mkdir(parents=True, exist_ok=True)
                 np.savetxt(d / f"target{p:06d}.txt", matrix)
     return root
+
+
+def write_embeddings(path: Path, dim: int = 8, seed: int = 0) -> Path:
+    """A word2vec text file with random vectors for the 40 words; returns `path`."""
+    from gensim.models import KeyedVectors
+
+    from rprae_train.synonyms import WORDS
+
+    kv = KeyedVectors(vector_size=dim)
+    kv.add_vectors(list(WORDS), np.random.default_rng(seed).normal(size=(len(WORDS), dim)).astype(np.float32))
+    kv.save_word2vec_format(str(path))
+    return path

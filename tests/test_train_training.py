@@ -13,19 +13,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
-from gensim.models import KeyedVectors
 
 import fake_nao
 from rprae_train import checkpoint, config, data, embeddings, train
-from rprae_train.synonyms import TOKENS, WORDS, word_set
+from rprae_train.synonyms import TOKENS, word_set
 
 
 @pytest.fixture(scope="module")
 def small_embeddings(tmp_path_factory) -> tuple[embeddings.Embeddings, Path]:
-    kv = KeyedVectors(vector_size=8)
-    kv.add_vectors(list(WORDS), np.random.default_rng(0).normal(size=(40, 8)).astype(np.float32))
-    path = tmp_path_factory.mktemp("emb") / "small.txt"
-    kv.save_word2vec_format(str(path))
+    path = fake_nao.write_embeddings(tmp_path_factory.mktemp("emb") / "small.txt")
     return embeddings.load(path), path
 
 

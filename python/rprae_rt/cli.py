@@ -83,6 +83,11 @@ def _add_train(sub: Any) -> None:
     p.add_argument("--checkpoint-every", type=int, help="iterations between checkpoints")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=_training("train"))
+    p = sub.add_parser("evaluate", help="Experiments 1 and 2 of the paper for a checkpoint, on its fold")
+    p.add_argument("--checkpoint", required=True)
+    p.add_argument("--data", help="the NAO dataset (PRAE layout); default $RPRAE_DATA")
+    p.add_argument("--json", help="also write the summary here")
+    p.set_defaults(run=_training("evaluate"))
 
 
 if __name__ == "__main__":

@@ -16,3 +16,29 @@ def train_command(args: argparse.Namespace) -> int:
     ckpt = train.train(run, data.load(args.data), Path(args.out), resume=args.resume, progress=not args.quiet)
     print(f"checkpoint: {ckpt}")
     return 0
+
+
+def evaluate_command(args: argparse.Namespace) -> int:
+    import json
+
+    from rprae_train import checkpoint, data, evaluate
+    from rprae_train.agent import ModelAgent
+    from rprae_train.folds import Fold
+
+    agent = ModelAgent.from_checkpoint(args.checkpoint)
+    meta = checkpoint.read(args.checkpoint)
+    sequences = data.load(args.data)
+    e1 = evaluate.experiment1(agent, sequences)
+    e2 = evaluate.experiment2(agent, sequences, Fold(int(meta["fold"])))
+    table = evaluate.summary(sequences, e1, e2)
+    print(f"{meta['model']} fold {meta['fold']} ({meta['preset']}, {meta['embeddings']['name']}, iteration {meta['iteration']}, seed {meta['seed']})")
+    print("| actions | Exp. 1 | unseen words | DTW (Metric 1) | speed (Metric 2) | proxy (Metric 3) |")
+    print("|---|---|---|---|---|---|")
+    for split, row in table.items():
+        for n in range(4):
+            e = f"{row['experiment1']:.1%}" if n == 0 else ""
+            print(f"| {split} | {e} | {n} | {row['dtw'][n]:.2f} | {row['speed'][n]:.1%} | {row['proxy'][n]:.1%} |")  # type: ignore[index]
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(table, f, indent=2)
+    return 0

@@ -1,0 +1,40 @@
+"""A trained RPRAE model as an evaluation `Agent` (batched, no gradients)."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import torch
+
+from rprae_train import checkpoint
+from rprae_train.folds import Description
+from rprae_train.model import RPRAE
+from rprae_train.synonyms import TOKENS
+
+_INDEX = {w: i for i, w in enumerate(TOKENS)}
+
+
+class ModelAgent:
+    def __init__(self, model: RPRAE) -> None:
+        self.model = model.eval()
+
+    @classmethod
+    def from_checkpoint(cls, path: str | os.PathLike[str]) -> ModelAgent:
+        return cls(checkpoint.load_model(path)[0])
+
+    @torch.no_grad()
+    def describe(self, joints: list[np.ndarray], images: np.ndarray) -> list[tuple[str, ...]]:
+        lengths = torch.tensor([len(j) for j in joints])
+        padded = torch.zeros(len(joints), int(lengths.max()), joints[0].shape[1])
+        for k, j in enumerate(joints):
+            padded[k, : len(j)] = torch.from_numpy(np.asarray(j, np.float32))
+        z = self.model.action.encode(padded, torch.from_numpy(np.asarray(images, np.float32)), lengths)
+        return [tuple(TOKENS[i] for i in row) for row in self.model.describe(z).tolist()]
+
+    @torch.no_grad()
+    def act(self, words: list[Description], images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
+        ids = torch.tensor([[_INDEX[w] for w in d] for d in words])
+        z = self.model.encode_description(ids)
+        joints, lengths = self.model.act(z, torch.from_numpy(np.asarray(starts, np.float32)), torch.from_numpy(np.asarray(images, np.float32)))
+        return [j[:n].numpy() for j, n in zip(joints, lengths.tolist())]

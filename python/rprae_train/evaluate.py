@@ -1,0 +1,111 @@
+"""Experiments 1 and 2 of the paper for any agent that describes and acts (a checkpoint now, a bundle later).
+
+`experiment1` describes every recording; `experiment2` acts every
+description of every recording (all 5 x 5 x 5 synonym combinations, split by
+how many of their words the fold held out) and scores Metrics 1-3 (see
+`metrics`). Results are kept per case so that any table can be cut from them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence as Seq
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from rprae_rt import dtw
+from rprae_train import metrics
+from rprae_train.data import Sequence
+from rprae_train.folds import Description, Fold
+
+
+class Agent(Protocol):
+    """What evaluation needs of a model: both directions, batched."""
+
+    def describe(self, joints: list[np.ndarray], images: np.ndarray) -> list[tuple[str, ...]]:
+        """Trajectories (T_i, 10) and initial images (B, 10) -> 4 tokens each."""
+        ...
+
+    def act(self, words: list[Description], images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
+        """Descriptions, initial images (B, 10), initial postures (B, 10) -> trajectories (T_i, 10)."""
+        ...
+
+
+@dataclass(frozen=True)
+class DescribeCase:
+    index: int  # into the sequences
+    words: tuple[str, ...]
+    success: bool
+
+
+@dataclass(frozen=True)
+class ActCase:
+    index: int  # into the sequences: the paired recording
+    description: Description
+    unseen: tuple[bool, bool, bool]  # per part of speech: verb, adjective, adverb
+    steps: int
+    dtw: float
+    speed_success: bool
+    achieved: bool  # Metric 3's proxy
+
+    @property
+    def n_unseen(self) -> int:
+        return sum(self.unseen)
+
+
+def experiment1(agent: Agent, sequences: list[Sequence], batch: int = 512) -> list[DescribeCase]:
+    out: list[DescribeCase] = []
+    for start in range(0, len(sequences), batch):
+        chunk = sequences[start : start + batch]
+        said = agent.describe([s.joints for s in chunk], np.stack([s.image for s in chunk]))
+        out += [DescribeCase(start + k, tuple(w), metrics.description_success(w, s.groups)) for k, (s, w) in enumerate(zip(chunk, said))]
+    return out
+
+
+def experiment2(agent: Agent, sequences: list[Sequence], fold: Fold, batch: int = 2048) -> list[ActCase]:
+    """Every description of every sequence; the proxy searches all `sequences` as recordings."""
+    jobs = [(i, d) for i, s in enumerate(sequences) for d in fold.descriptions(s)]
+    recordings = [s.joints for s in sequences]
+    patterns = [s.pattern for s in sequences]
+    out: list[ActCase] = []
+    for start in range(0, len(jobs), batch):
+        chunk = jobs[start : start + batch]
+        seqs = [sequences[i] for i, _ in chunk]
+        generated = agent.act([d for _, d in chunk], np.stack([s.image for s in seqs]), np.stack([s.joints[0] for s in seqs]))
+        scores = dtw.pairs(generated, [s.joints for s in seqs])
+        nearest = metrics.nearest_patterns(generated, recordings, patterns)
+        for (i, d), s, g, score, near in zip(chunk, seqs, generated, scores, nearest):
+            arm = metrics.instructed_arm(s.color, s.left_color, s.right_color)
+            out.append(
+                ActCase(
+                    i,
+                    d,
+                    tuple(w in fold.unseen for w in d),  # type: ignore[arg-type]
+                    len(g),
+                    float(score),
+                    metrics.speed_success(len(g), s.speed),
+                    metrics.proxy_achieved(int(near), s.verb, arm, s.speed),
+                )
+            )
+    return out
+
+
+def rate(flags: Seq[bool]) -> float:
+    return float(np.mean(flags)) if len(flags) else float("nan")
+
+
+def summary(sequences: list[Sequence], e1: list[DescribeCase], e2: list[ActCase]) -> dict[str, dict[str, object]]:
+    """Per action split: Experiment 1 success, and Metrics 1-3 by number of unseen words."""
+    out: dict[str, dict[str, object]] = {}
+    for split in ("train", "test"):
+        d = [c for c in e1 if sequences[c.index].split == split]
+        a = [c for c in e2 if sequences[c.index].split == split]
+        by_n = {n: [c for c in a if c.n_unseen == n] for n in range(4)}
+        out[split] = {
+            "experiment1": rate([c.success for c in d]),
+            "dtw": {n: float(np.mean([c.dtw for c in cs])) if cs else float("nan") for n, cs in by_n.items()},
+            "speed": {n: rate([c.speed_success for c in cs]) for n, cs in by_n.items()},
+            "proxy": {n: rate([c.achieved for c in cs]) for n, cs in by_n.items()},
+        }
+    return out

@@ -1,0 +1,112 @@
+"""rprae_train.metrics and rprae_train.evaluate on cases with known answers."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rprae_train import data, evaluate, metrics
+from rprae_train.folds import Fold
+from rprae_train.synonyms import BOS_EOS, GROUPS
+
+
+class TestMetrics:
+    def test_description_success_needs_order_groups_and_eos(self):
+        groups = ("push", "red", "fast")
+        assert metrics.description_success(("thrust", "cardinal", "swiftly", BOS_EOS), groups)
+        assert not metrics.description_success(("cardinal", "thrust", "swiftly", BOS_EOS), groups)
+        assert not metrics.description_success(("thrust", "cardinal", "slowly", BOS_EOS), groups)
+        assert not metrics.description_success(("thrust", "cardinal", "swiftly", "swiftly"), groups)
+        assert not metrics.description_success((BOS_EOS, "cardinal", "swiftly", BOS_EOS), groups)
+
+    def test_speed_threshold_is_30_steps(self):
+        assert metrics.speed_success(30, "fast") and not metrics.speed_success(31, "fast")
+        assert metrics.speed_success(31, "slowly") and not metrics.speed_success(30, "slowly")
+        with pytest.raises(ValueError, match="speed must be one of"):
+            metrics.speed_success(3, "swiftly")
+
+    def test_instructed_arm_is_the_side_of_the_color(self):
+        assert metrics.instructed_arm("red", "red", "yellow") == "left"
+        assert metrics.instructed_arm("yellow", "red", "yellow") == "right"
+        with pytest.raises(ValueError, match="'green' is not in the scene"):
+            metrics.instructed_arm("green", "red", "yellow")
+
+    def test_proxy(self):
+        assert metrics.proxy_achieved(40, "pull", "right", "fast")  # pattern 40: pull, right arm, fast
+        assert not metrics.proxy_achieved(40, "pull", "left", "fast")
+
+
+class ReplayAgent:
+    """Says the first synonyms of the right groups and replays the paired recording."""
+
+    def __init__(self, sequences, wrong_speed: bool = False):
+        self.by_image = {s.image.tobytes(): s for s in sequences}
+        self.wrong_speed = wrong_speed
+
+    def describe(self, joints, images):
+        return [tuple(GROUPS[g][0] for g in self.by_image[im.tobytes()].groups) + (BOS_EOS,) for im in images]
+
+    def act(self, words, images, starts):
+        out = []
+        for im in images:
+            s = self.by_image[im.tobytes()]
+            if self.wrong_speed:
+                out.append(np.repeat(s.joints[:1], 40 if s.speed == "fast" else 20, axis=0))
+            else:
+                out.append(s.joints)
+        return out
+
+
+@pytest.fixture(scope="module")
+def subset(nao_data):
+    # one recording of each pattern (the first session), so images identify sequences
+    return [s for s in data.load(nao_data) if s.session == "171107"]
+
+
+@pytest.mark.nao
+def test_replaying_the_paired_recording_scores_perfectly(subset):
+    agent, fold = ReplayAgent(subset), Fold(2)
+    e1 = evaluate.experiment1(agent, subset)
+    e2 = evaluate.experiment2(agent, subset, fold)
+    assert len(e1) == 72 and all(c.success for c in e1)
+    assert len(e2) == 72 * 125
+    assert all(c.dtw == 0.0 and c.speed_success and c.achieved for c in e2)
+    table = evaluate.summary(subset, e1, e2)
+    assert table["test"]["experiment1"] == 1.0 and table["test"]["speed"] == {0: 1.0, 1: 1.0, 2: 1.0, 3: 1.0}
+    assert {c.n_unseen for c in e2} == {0, 1, 2, 3}
+
+
+@pytest.mark.nao
+def test_always_the_wrong_speed_scores_zero_on_metric_2(subset):
+    e2 = evaluate.experiment2(ReplayAgent(subset, wrong_speed=True), subset[::6], Fold(1))
+    assert not any(c.speed_success for c in e2)
+
+
+@pytest.mark.nao
+def test_the_proxy_labels_every_recording_as_itself(nao_data):
+    seqs = data.load(nao_data)
+    nearest = metrics.nearest_patterns([s.joints for s in seqs], [s.joints for s in seqs], [s.pattern for s in seqs])
+    assert list(nearest) == [s.pattern for s in seqs]
+
+
+def test_evaluate_command_prints_the_tables_and_writes_json(tmp_path):
+    import json
+    import subprocess
+    import sys
+
+    import fake_nao
+    from rprae_train import checkpoint, config, embeddings, train
+
+    root = fake_nao.write(tmp_path / "nao", patterns=(0, 1, 3, 2, 40))
+    emb = embeddings.load(fake_nao.write_embeddings(tmp_path / "emb.txt"))
+    t = train.Trainer(train.Run("prae", config.preset("tiny", model="prae", embed_dim=8), 3, 0, emb), data.load(root))
+    t.step()
+    checkpoint.save(tmp_path / "c.pt", t.state())
+    res = subprocess.run(
+        [sys.executable, "-m", "rprae_rt.cli", "evaluate", "--checkpoint", str(tmp_path / "c.pt"), "--data", str(root), "--json", str(tmp_path / "s.json")],
+        capture_output=True, text=True, timeout=300,
+    )
+    assert res.returncode == 0, res.stderr
+    assert "prae fold 3 (tiny" in res.stdout and res.stdout.count("| test |") == 4
+    summary = json.loads((tmp_path / "s.json").read_text())
+    assert set(summary) == {"train", "test"} and set(summary["test"]["speed"]) == {"0", "1", "2", "3"}
