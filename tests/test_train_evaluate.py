@@ -74,6 +74,10 @@ def test_replaying_the_paired_recording_scores_perfectly(subset):
     table = evaluate.summary(subset, e1, e2)
     assert table["test"]["experiment1"] == 1.0 and table["test"]["speed"] == {0: 1.0, 1: 1.0, 2: 1.0, 3: 1.0}
     assert {c.n_unseen for c in e2} == {0, 1, 2, 3}
+    assert set(evaluate.by_parts_of_speech(e2).values()) == {1.0}
+    per_word = evaluate.by_unseen_word(e2, fold)
+    assert set(per_word) == {"drag", "shove", "glide", "reddish", "greenish", "yellowish", "leisurely", "speedily"}
+    assert per_word["drag"]["cases"] == 24 * 25  # 24 pull patterns x 5 x 5 other words
 
 
 @pytest.mark.nao
@@ -108,5 +112,7 @@ def test_evaluate_command_prints_the_tables_and_writes_json(tmp_path):
     )
     assert res.returncode == 0, res.stderr
     assert "prae fold 3 (tiny" in res.stdout and res.stdout.count("| test |") == 4
-    summary = json.loads((tmp_path / "s.json").read_text())
-    assert set(summary) == {"train", "test"} and set(summary["test"]["speed"]) == {"0", "1", "2", "3"}
+    written = json.loads((tmp_path / "s.json").read_text())
+    assert set(written["summary"]) == {"train", "test"} and set(written["summary"]["test"]["speed"]) == {"0", "1", "2", "3"}
+    assert set(written["test_by_parts_of_speech"]) == {"verb", "adj", "adv", "verb+adj", "adj+adv", "adv+verb", "all"}
+    assert set(written["test_by_unseen_word"]) == {"tug", "slip", "thrust", "cardinal", "olive", "cream", "gradually", "swiftly"}

@@ -38,7 +38,12 @@ def evaluate_command(args: argparse.Namespace) -> int:
         for n in range(4):
             e = f"{row['experiment1']:.1%}" if n == 0 else ""
             print(f"| {split} | {e} | {n} | {row['dtw'][n]:.2f} | {row['speed'][n]:.1%} | {row['proxy'][n]:.1%} |")  # type: ignore[index]
+    test = [c for c in e2 if sequences[c.index].split == "test"]
+    parts = evaluate.by_parts_of_speech(test)
+    print("\nproxy (Metric 3) on test actions by unseen parts of speech: " + ", ".join(f"{k} {v:.1%}" for k, v in parts.items()))
+    words = evaluate.by_unseen_word(test, Fold(int(meta["fold"])))
+    print("per held-out word on test actions (speed / proxy): " + ", ".join(f"{w} {r['speed']:.0%}/{r['proxy']:.0%}" for w, r in words.items()))
     if args.json:
         with open(args.json, "w") as f:
-            json.dump(table, f, indent=2)
+            json.dump({"summary": table, "test_by_parts_of_speech": parts, "test_by_unseen_word": words}, f, indent=2)
     return 0

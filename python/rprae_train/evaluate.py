@@ -109,3 +109,28 @@ def summary(sequences: list[Sequence], e1: list[DescribeCase], e2: list[ActCase]
             "proxy": {n: rate([c.achieved for c in cs]) for n, cs in by_n.items()},
         }
     return out
+
+
+PARTS = {
+    (True, False, False): "verb",
+    (False, True, False): "adj",
+    (False, False, True): "adv",
+    (True, True, False): "verb+adj",
+    (False, True, True): "adj+adv",
+    (True, False, True): "adv+verb",
+    (True, True, True): "all",
+}
+
+
+def by_parts_of_speech(cases: list[ActCase]) -> dict[str, float]:
+    """Table VI's columns: the proxy's success rate by which parts of speech were unseen."""
+    return {name: rate([c.achieved for c in cases if c.unseen == key]) for key, name in PARTS.items()}
+
+
+def by_unseen_word(cases: list[ActCase], fold: Fold) -> dict[str, dict[str, float]]:
+    """For each held-out word, Metrics 2 and 3 over the descriptions that contain it."""
+    out = {}
+    for word in sorted(fold.unseen):
+        cs = [c for c in cases if word in c.description]
+        out[word] = {"cases": float(len(cs)), "speed": rate([c.speed_success for c in cs]), "proxy": rate([c.achieved for c in cs])}
+    return out
