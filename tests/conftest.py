@@ -48,3 +48,20 @@ def reference_dtw(x: np.ndarray, y: np.ndarray, local: str = "euclidean", window
             if window is None or abs(i - j) <= window:
                 acc[i, j] = cost[i - 1, j - 1] + min(acc[i - 1, j - 1], acc[i - 1, j], acc[i, j - 1])
     return float(np.sqrt(acc[n, m]) if local == "sqeuclidean" else acc[n, m])
+
+
+@pytest.fixture(scope="session")
+def tiny_bundle(nao_data, tmp_path_factory) -> tuple[Path, Path]:
+    """(checkpoint, bundle folder): a tiny rPRAE trained a few iterations on fold 2 of the real data, exported."""
+    from rprae_train import checkpoint, config, data, embeddings, export, train
+
+    root = tmp_path_factory.mktemp("bundle")
+    emb = embeddings.load()
+    sequences = data.load(nao_data)
+    t = train.Trainer(train.Run("rprae", config.preset("tiny", embed_dim=emb.dim), 2, 0, emb), sequences)
+    for _ in range(5):
+        t.step()
+    ckpt = root / "checkpoint.pt"
+    checkpoint.save(ckpt, t.state())
+    export.export_bundle(ckpt, emb, sequences, root / "bundle", n_frequent=300)
+    return ckpt, root / "bundle"

@@ -5,7 +5,7 @@ from __future__ import annotations
 import subprocess
 import sys
 
-RUNTIME = ["rprae_rt", "rprae_rt.dtw", "rprae_rt.trajectory", "rprae_rt.nao", "rprae_rt.cli"]
+RUNTIME = ["rprae_rt", "rprae_rt.dtw", "rprae_rt.trajectory", "rprae_rt.nao", "rprae_rt.cli", "rprae_rt.bundle", "rprae_rt.model"]
 
 
 def test_runtime_imports_no_training_code_and_no_torch():

@@ -1,0 +1,135 @@
+"""A loaded bundle: `act` turns a command into a trajectory, `describe` a trajectory into words.
+
+onnxruntime sessions are created once per model with explicit options and
+reused; `act` and `describe` are safe to call from several threads.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from rprae_rt import _arrays
+from rprae_rt.bundle import GRAPHS, Bundle, read
+
+Scene = tuple[str, str] | Any
+
+
+@dataclass(frozen=True)
+class Grounding:
+    word: str
+    nearest: str  # the nearest word the model was trained on, after retrofitting
+    similarity: float  # cosine
+
+
+@dataclass(frozen=True)
+class Action:
+    joints: np.ndarray  # (T, 10) float32, normalized units; row 0 is the initial posture
+    steps: int  # T
+    words: tuple[str, ...]
+    grounding: tuple[Grounding, ...]
+
+
+class Model:
+    def __init__(self, bundle: Bundle, threads: int = 1) -> None:
+        import onnxruntime as ort
+
+        self.bundle = bundle
+        m = bundle.manifest
+        options = ort.SessionOptions()
+        options.intra_op_num_threads = threads
+        options.inter_op_num_threads = 1
+        self._sessions = {g: ort.InferenceSession(str(bundle.file(g)), options, providers=["CPUExecutionProvider"]) for g in GRAPHS}
+        self._vectors = np.load(bundle.file("embeddings.npy"))
+        self._index = {w: i for i, w in enumerate(m["words"])}
+        self._bos = np.asarray(m["bos_eos"], np.float32)
+        self._tokens = list(m["tokens"])
+        self._scenes = {tuple(k.split(",")): np.asarray(v, np.float32) for k, v in m["scenes"].items()}
+        self._start = np.asarray(m["initial_posture"], np.float32)
+        self._trained = list(m["trained_words"])
+        trained = self._retrofit(np.stack([self._vector(w) for w in self._trained]))
+        self._trained_unit = trained / np.linalg.norm(trained, axis=1, keepdims=True)
+
+    @property
+    def scenes(self) -> list[tuple[str, str]]:
+        return list(self._scenes)
+
+    def _run(self, graph: str, **feeds: np.ndarray) -> list[np.ndarray]:
+        out: list[np.ndarray] = self._sessions[graph].run(None, feeds)
+        return out
+
+    def _vector(self, word: str) -> np.ndarray:
+        return np.asarray(self._vectors[self._index[word]], np.float32)
+
+    def _retrofit(self, vectors: np.ndarray) -> np.ndarray:
+        return self._run("retrofit.onnx", vectors=vectors.astype(np.float32))[0]
+
+    def _image(self, scene: Scene) -> np.ndarray:
+        if isinstance(scene, tuple) and len(scene) == 2 and all(isinstance(c, str) for c in scene):
+            if scene not in self._scenes:
+                raise ValueError(f"unknown scene {scene}; the bundle's scenes are {', '.join(f'({l}, {r})' for l, r in self._scenes)}")
+            return self._scenes[scene]
+        v = _arrays.vector(scene, "scene")
+        if v.shape != (10,) or not np.isfinite(v).all():
+            raise ValueError(f"scene must be (left color, right color) or 10 finite image features, got shape {v.shape}")
+        return v.astype(np.float32)
+
+    def _words(self, text: Any) -> list[str]:
+        if not isinstance(text, str):
+            raise TypeError(f"text must be a str, got {type(text).__name__}")
+        words = text.lower().split()
+        n = int(self.bundle.manifest["words_per_command"])
+        if len(words) != n:
+            raise ValueError(f"a command has {n} words (verb color adverb), got {len(words)}: {text!r}")
+        unknown = [w for w in words if w not in self._index]
+        if unknown:
+            raise ValueError(f"no embedding for {', '.join(repr(w) for w in unknown)} in this bundle's vocabulary")
+        return words
+
+    def ground(self, words: list[str], embedded: np.ndarray) -> tuple[Grounding, ...]:
+        unit = embedded / np.linalg.norm(embedded, axis=1, keepdims=True)
+        sims = unit @ self._trained_unit.T
+        return tuple(Grounding(w, self._trained[int(s.argmax())], float(s.max())) for w, s in zip(words, sims))
+
+    def act(self, text: str, scene: Scene = ("red", "yellow")) -> Action:
+        """`text` like "push red fast" -> the trajectory the model generates in `scene`."""
+        words = self._words(text)
+        image = self._image(scene)
+        embedded = self._retrofit(np.stack([self._bos, *[self._vector(w) for w in words]]))
+        grounding = self.ground(words, embedded[1:])
+        if isinstance(scene, tuple) and isinstance(scene[0], str):
+            groups = self.bundle.manifest["groups"]
+            color = groups.get(words[1], groups.get(grounding[1].nearest))  # Table I's group, else the grounding's
+            if color in self.bundle.manifest["colors"] and color not in scene:
+                raise ValueError(f"{words[1]!r} reads as {color}, which is not in the scene ({scene[0]}, {scene[1]})")
+        sequence = np.concatenate([embedded, embedded[:1]])[None]
+        z = self._run("description_encoder.onnx", words=sequence)[0]
+        joints, stop = self._run("action_decoder.onnx", z=z, start=self._start[None], image=image[None])
+        steps = _length(stop[0], float(self.bundle.manifest["stop_threshold"]))
+        return Action(joints[0, :steps].astype(np.float32), steps, tuple(words), grounding)
+
+    def describe(self, joints: Any, scene: Scene = ("red", "yellow")) -> str:
+        """A trajectory (T, 10) in normalized units -> words, e.g. "push red fast"."""
+        traj = _arrays.trajectory(joints, "joints").astype(np.float32)
+        if traj.shape[1] != 10 or len(traj) == 0 or not np.isfinite(traj).all():
+            raise ValueError(f"joints must be a non-empty (T, 10) array of finite values, got shape {traj.shape}")
+        image = self._image(scene)
+        z = self._run("action_encoder.onnx", joints=traj[None], image=image[None], lengths=np.array([len(traj)], np.int64))[0]
+        tokens = self._run("description_decoder.onnx", z=z)[0][0]
+        words = [self._tokens[int(t)] for t in tokens]
+        end = self.bundle.manifest["bos_eos_token"]
+        return " ".join(words[: words.index(end)] if end in words else words)
+
+
+def _length(stop: np.ndarray, threshold: float) -> int:
+    """Rows up to the first step (after the initial posture) whose stop probability reaches the threshold."""
+    hits = np.nonzero(stop[1:] >= threshold)[0]
+    return int(hits[0]) + 2 if len(hits) else len(stop)
+
+
+def load(path: str | os.PathLike[str], threads: int = 1) -> Model:
+    """The bundle at `path`, checked (see rprae_rt.bundle) and ready to act."""
+    return Model(read(path), threads)

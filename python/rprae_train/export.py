@@ -1,0 +1,176 @@
+"""Export a checkpoint as a runtime bundle: ONNX graphs plus one manifest (see rprae_rt.bundle).
+
+Graphs (opset `OPSET`, named inputs and outputs, batch as a dynamic axis):
+
+| file | inputs | outputs |
+|---|---|---|
+| retrofit.onnx | vectors (N, E) | embedded (N, E) (identity for PRAE) |
+| description_encoder.onnx | words (B, 5, E) embedded | z (B, Z) |
+| action_decoder.onnx | z (B, Z), start (B, 10), image (B, 10) | joints (B, S, 10), stop (B, S) probabilities |
+| action_encoder.onnx | joints (B, T, 10), image (B, 10), lengths (B,) int64 | z (B, Z) |
+| description_decoder.onnx | z (B, Z) | tokens (B, 4) int64 |
+
+The action decoder's S = max_steps steps are unrolled inside its graph, so
+one act() is three session runs. The bundle also holds the pre-trained
+vectors of the dataset's words and the most frequent words of the
+embeddings (float16), the scenes (mean initial image per cube arrangement),
+and the initial posture (mean first row).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import warnings
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from torch import nn
+
+from rprae_train import checkpoint
+from rprae_train.data import ARRANGEMENTS, Sequence
+from rprae_train.embeddings import Embeddings
+from rprae_train.model import DESCRIPTION_LENGTH, RPRAE
+from rprae_train.synonyms import BOS_EOS, COLORS, TOKENS, WORDS, group_of
+
+OPSET = 17
+FORMAT_VERSION = 1
+
+
+class _Retrofit(nn.Module):
+    def __init__(self, m: RPRAE) -> None:
+        super().__init__()
+        self.m = m
+
+    def forward(self, vectors: torch.Tensor) -> torch.Tensor:
+        return self.m.embed(vectors) + 0.0  # "+ 0" keeps PRAE's identity a real graph
+
+
+class _DescriptionEncoder(nn.Module):
+    def __init__(self, m: RPRAE) -> None:
+        super().__init__()
+        self.m = m
+
+    def forward(self, words: torch.Tensor) -> torch.Tensor:
+        return self.m.description.encode(words)
+
+
+class _ActionDecoder(nn.Module):
+    def __init__(self, m: RPRAE) -> None:
+        super().__init__()
+        self.m = m
+
+    def forward(self, z: torch.Tensor, start: torch.Tensor, image: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        joints, stops = self.m.action.decode(z, start, image, self.m.cfg.max_steps)
+        return joints, torch.sigmoid(stops)
+
+
+class _ActionEncoder(nn.Module):
+    def __init__(self, m: RPRAE) -> None:
+        super().__init__()
+        self.m = m
+
+    def forward(self, joints: torch.Tensor, image: torch.Tensor, lengths: torch.Tensor) -> torch.Tensor:
+        return self.m.action.encode(joints, image, lengths)
+
+
+class _DescriptionDecoder(nn.Module):
+    table: torch.Tensor  # (41, E) retrofitted token embeddings, a constant of the graph
+
+    def __init__(self, m: RPRAE) -> None:
+        super().__init__()
+        self.m = m
+        self.register_buffer("table", m.token_table().detach().clone())
+
+    def forward(self, z: torch.Tensor) -> torch.Tensor:
+        return self.m.description.decode(z, self.table).argmax(dim=2)
+
+
+def _graphs(m: RPRAE) -> dict[str, tuple[nn.Module, tuple[torch.Tensor, ...], list[str], list[str], dict[str, dict[int, str]]]]:
+    e, z = m.cfg.embed_dim, m.cfg.z_dim
+    b = {0: "batch"}
+    return {
+        "retrofit.onnx": (_Retrofit(m), (torch.zeros(3, e),), ["vectors"], ["embedded"], {"vectors": {0: "n"}, "embedded": {0: "n"}}),
+        "description_encoder.onnx": (_DescriptionEncoder(m), (torch.zeros(2, DESCRIPTION_LENGTH, e),), ["words"], ["z"], {"words": b, "z": b}),
+        "action_decoder.onnx": (
+            _ActionDecoder(m), (torch.zeros(2, z), torch.zeros(2, 10), torch.zeros(2, 10)), ["z", "start", "image"], ["joints", "stop"],
+            {"z": b, "start": b, "image": b, "joints": b, "stop": b},
+        ),
+        "action_encoder.onnx": (
+            _ActionEncoder(m), (torch.zeros(2, 30, 10), torch.zeros(2, 10), torch.tensor([30, 20])), ["joints", "image", "lengths"], ["z"],
+            {"joints": {0: "batch", 1: "steps"}, "image": b, "lengths": b, "z": b},
+        ),
+        "description_decoder.onnx": (_DescriptionDecoder(m), (torch.zeros(2, z),), ["z"], ["tokens"], {"z": b, "tokens": b}),
+    }
+
+
+def _sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def vocabulary(emb: Embeddings, n_frequent: int) -> list[str]:
+    """The 40 words, then the n most frequent alphabetic words of the embeddings."""
+    words, seen = list(WORDS), set(WORDS)
+    for w in emb.vectors.index_to_key:
+        if len(words) >= len(WORDS) + n_frequent:
+            break
+        if isinstance(w, str) and w.isalpha() and w.islower() and w not in seen:
+            words.append(w)
+            seen.add(w)
+    return words
+
+
+def export_bundle(ckpt: Path, emb: Embeddings, sequences: list[Sequence], out: Path, *, n_frequent: int = 50_000, evaluation: dict[str, Any] | None = None) -> Path:
+    """Write the bundle folder `out` (its manifest last, atomically); returns the manifest's path."""
+    model, meta = checkpoint.load_model(ckpt)
+    if emb.record().to_dict() != meta["embeddings"]:
+        raise ValueError(f"{ckpt} was trained with embeddings {meta['embeddings']}, not {emb.record().to_dict()}")
+    out.mkdir(parents=True, exist_ok=True)
+    files: dict[str, str] = {}
+    with torch.no_grad(), warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the exporter's notes on tracing
+        for name, (module, args, inputs, outputs, axes) in _graphs(model).items():
+            torch.onnx.export(module.eval(), args, str(out / name), input_names=inputs, output_names=outputs, dynamic_axes=axes, opset_version=OPSET, dynamo=False)
+    words = vocabulary(emb, n_frequent)
+    np.save(out / "embeddings.npy", emb.table(words).astype(np.float16))
+    scenes = {f"{l},{r}": np.mean([s.image for s in sequences if (s.left_color, s.right_color) == (l, r)], axis=0).tolist() for l, r in ARRANGEMENTS}
+    for name in (*_graphs(model), "embeddings.npy"):
+        files[name] = _sha256(out / name)
+    manifest = {
+        "format_version": FORMAT_VERSION,
+        "opset": OPSET,
+        "files": files,
+        "words": words,
+        "bos_eos": emb.bos_eos().astype(float).tolist(),
+        "tokens": list(TOKENS),
+        "bos_eos_token": BOS_EOS,
+        "trained_words": [w for w in WORDS if w not in _held_out(meta)],
+        "groups": {w: group_of(w) for w in WORDS},
+        "colors": list(COLORS),
+        "words_per_command": 3,
+        "max_steps": model.cfg.max_steps,
+        "stop_threshold": model.cfg.stop_threshold,
+        "scenes": scenes,
+        "initial_posture": np.mean([s.joints[0] for s in sequences], axis=0).astype(float).tolist(),
+        "training": {k: meta[k] for k in ("model", "preset", "fold", "seed", "model_config", "train_config", "embeddings", "iteration")},
+        "evaluation": evaluation or {},
+    }
+    path = out / "manifest.json"
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(manifest, indent=1))
+    os.replace(tmp, path)
+    return path
+
+
+def _held_out(meta: dict[str, Any]) -> frozenset[str]:
+    from rprae_train.synonyms import word_set
+
+    fold = int(meta["fold"])
+    return frozenset() if fold == 0 else word_set(fold)

@@ -1,0 +1,75 @@
+"""export/to_onnx.py and rprae_train.export: the bundle's graphs agree with the PyTorch model on all 432 NAO sequences."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import onnxruntime as ort
+import pytest
+import torch
+
+from rprae_train import checkpoint, data
+from rprae_train.model import BOS_EOS_ID
+from rprae_train.synonyms import GROUPS, TOKENS
+
+pytestmark = pytest.mark.nao
+TOL = 1e-4
+
+
+def session(bundle: Path, name: str) -> ort.InferenceSession:
+    return ort.InferenceSession(str(bundle / name), providers=["CPUExecutionProvider"])
+
+
+def test_parity_with_pytorch_on_all_nao_sequences(tiny_bundle, nao_data):
+    ckpt, bundle = tiny_bundle
+    model, _ = checkpoint.load_model(ckpt)
+    seqs = data.load(nao_data)
+    lengths = torch.tensor([len(s.joints) for s in seqs])
+    joints = torch.zeros(len(seqs), int(lengths.max()), 10)
+    for k, s in enumerate(seqs):
+        joints[k, : len(s.joints)] = torch.from_numpy(s.joints)
+    images = torch.from_numpy(np.stack([s.image for s in seqs]))
+    with torch.no_grad():
+        z_act = model.action.encode(joints, images, lengths)
+        said = model.describe(z_act)
+        ids = torch.tensor([[TOKENS.index(GROUPS[g][0]) for g in s.groups] for s in seqs])
+        z_dsc = model.encode_description(ids)
+        acted, steps = model.act(z_dsc, joints[:, 0], images)
+        table = model.token_vectors
+
+    o_z_act = session(bundle, "action_encoder.onnx").run(None, {"joints": joints.numpy(), "image": images.numpy(), "lengths": lengths.numpy()})[0]
+    np.testing.assert_allclose(o_z_act, z_act.numpy(), atol=TOL, rtol=0)
+    o_said = session(bundle, "description_decoder.onnx").run(None, {"z": z_act.numpy()})[0]
+    np.testing.assert_array_equal(o_said, said.numpy())
+
+    bos = torch.full((len(seqs), 1), BOS_EOS_ID)
+    raw = table[torch.cat([bos, ids, bos], dim=1)].numpy()  # (B, 5, E) pre-trained vectors
+    embedded = session(bundle, "retrofit.onnx").run(None, {"vectors": raw.reshape(-1, raw.shape[-1])})[0].reshape(raw.shape)
+    o_z_dsc = session(bundle, "description_encoder.onnx").run(None, {"words": embedded})[0]
+    np.testing.assert_allclose(o_z_dsc, z_dsc.numpy(), atol=TOL, rtol=0)
+    o_joints, o_stop = session(bundle, "action_decoder.onnx").run(None, {"z": z_dsc.numpy(), "start": joints[:, 0].numpy(), "image": images.numpy()})
+    np.testing.assert_allclose(o_joints, acted.numpy(), atol=TOL, rtol=0)
+    from rprae_rt.model import _length
+
+    assert [_length(s, 0.5) for s in o_stop] == steps.tolist()
+
+
+def test_manifest_lists_every_file_with_its_checksum(tiny_bundle):
+    _, bundle = tiny_bundle
+    manifest = json.loads((bundle / "manifest.json").read_text())
+    assert manifest["format_version"] == 1 and manifest["opset"] == 17
+    assert set(manifest["files"]) == {p.name for p in bundle.iterdir()} - {"manifest.json"}
+    assert manifest["words"][:40] == [w for ws in GROUPS.values() for w in ws] and len(manifest["words"]) == 340
+    assert set(manifest["scenes"]) == {"red,yellow", "green,red", "yellow,green", "yellow,red", "red,green", "green,yellow"}
+    assert manifest["training"]["fold"] == 2 and manifest["words_per_command"] == 3
+    assert "shove" not in manifest["trained_words"] and "push" in manifest["trained_words"]
+
+
+def test_export_script_refuses_a_missing_checkpoint(tmp_path):
+    script = Path(__file__).resolve().parents[1] / "export" / "to_onnx.py"
+    res = subprocess.run([sys.executable, str(script), "--checkpoint", str(tmp_path / "none.pt"), "--out", str(tmp_path / "b")], capture_output=True, text=True)
+    assert res.returncode == 2 and "checkpoint not found" in res.stderr

@@ -1,0 +1,121 @@
+"""rprae_rt.load / Model.act / Model.describe on an exported bundle, without torch, and rprae_rt.bundle's checks."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+
+import rprae_rt
+from rprae_rt import bundle as bundle_files
+
+pytestmark = pytest.mark.nao
+
+
+@pytest.fixture(scope="module")
+def model(tiny_bundle):
+    return rprae_rt.load(tiny_bundle[1])
+
+
+def test_act_returns_a_trajectory_from_the_initial_posture(model):
+    a = model.act("push red fast")
+    assert a.joints.dtype == np.float32 and a.joints.shape == (a.steps, 10) and 2 <= a.steps <= 50
+    np.testing.assert_allclose(a.joints[0], model.bundle.manifest["initial_posture"], rtol=1e-6)
+    assert a.words == ("push", "red", "fast")
+    assert [g.word for g in a.grounding] == ["push", "red", "fast"]
+    assert a.grounding[0].nearest == "push" and a.grounding[0].similarity == pytest.approx(1.0, abs=1e-5)
+
+
+def test_unseen_words_are_grounded_on_trained_words(model):
+    a = model.act("shove reddish speedily", scene=("red", "green"))  # fold 2 held these out
+    trained = set(model.bundle.manifest["trained_words"])
+    assert all(g.nearest in trained and g.nearest != g.word for g in a.grounding)
+
+
+def test_describe_gives_words_of_the_vocabulary(model):
+    text = model.describe(model.act("pull yellow slowly").joints)
+    assert all(w in model.bundle.manifest["tokens"] for w in text.split())
+
+
+def test_scene_as_image_features(model):
+    features = np.asarray(model.bundle.manifest["scenes"]["red,yellow"])
+    np.testing.assert_array_equal(model.act("push red fast", scene=features).joints, model.act("push red fast").joints)
+
+
+def test_threads_give_the_serial_results(model):
+    commands = ["push red fast", "pull yellow slowly", "slide red fast", "push yellow slowly"] * 4
+    serial = [model.act(c).joints for c in commands]
+    with ThreadPoolExecutor(8) as pool:
+        parallel = list(pool.map(lambda c: model.act(c).joints, commands))
+    for a, b in zip(serial, parallel):
+        np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize(
+    "text, scene, error, message",
+    [
+        ("", ("red", "yellow"), ValueError, "a command has 3 words"),
+        (5, ("red", "yellow"), TypeError, "text must be a str"),
+        ("push red", ("red", "yellow"), ValueError, "a command has 3 words .* got 2"),
+        ("push zzqx fast", ("red", "yellow"), ValueError, "no embedding for 'zzqx'"),
+        ("push green fast", ("red", "yellow"), ValueError, r"'green' reads as green, which is not in the scene \(red, yellow\)"),
+        ("push red fast", ("blue", "red"), ValueError, r"unknown scene \('blue', 'red'\); the bundle's scenes are"),
+        ("push red fast", np.zeros(9), ValueError, "10 finite image features, got shape"),
+        ("push red fast", np.full(10, np.nan), ValueError, "10 finite image features"),
+    ],
+)
+def test_bad_commands(model, text, scene, error, message):
+    with pytest.raises(error, match=message):
+        model.act(text, scene=scene)
+
+
+def test_bad_trajectories(model):
+    with pytest.raises(ValueError, match="non-empty .T, 10. array of finite values, got shape .3, 9."):
+        model.describe(np.zeros((3, 9)))
+    with pytest.raises(ValueError, match="finite values"):
+        model.describe(np.full((5, 10), np.nan))
+    with pytest.raises(ValueError, match="joints must be a 2-D"):
+        model.describe(np.zeros(10))
+    with pytest.raises(ValueError, match=r"got shape \(0, 10\)"):
+        model.describe(np.zeros((0, 10)))
+
+
+def test_bundle_checks(tiny_bundle, tmp_path):
+    src = tiny_bundle[1]
+    with pytest.raises(FileNotFoundError, match="manifest.json is missing"):
+        rprae_rt.load(tmp_path / "nothing")
+    broken = tmp_path / "broken"
+    shutil.copytree(src, broken)
+    (broken / "retrofit.onnx").write_bytes(b"changed")
+    with pytest.raises(ValueError, match="retrofit.onnx: sha256 does not match the manifest"):
+        rprae_rt.load(broken)
+    (broken / "retrofit.onnx").unlink()
+    with pytest.raises(FileNotFoundError, match="bundle file missing: .*retrofit.onnx"):
+        bundle_files.read(broken)
+    future = tmp_path / "future"
+    shutil.copytree(src, future)
+    manifest = json.loads((future / "manifest.json").read_text())
+    manifest["format_version"] = 9
+    (future / "manifest.json").write_text(json.dumps(manifest))
+    with pytest.raises(ValueError, match="unknown bundle format version 9"):
+        rprae_rt.load(future)
+
+
+def test_runtime_works_with_torch_blocked(tiny_bundle):
+    code = f"""
+import sys
+sys.modules["torch"] = None
+import rprae_rt
+m = rprae_rt.load({str(tiny_bundle[1])!r})
+a = m.act("push red fast")
+print(a.steps, m.describe(a.joints))
+assert not any(k.split(".")[0] in ("torch", "rprae_train") for k in sys.modules if sys.modules[k] is not None)
+"""
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    assert int(res.stdout.split()[0]) >= 2
