@@ -1,0 +1,92 @@
+"""act() latency of a bundle in onnxruntime against the same model in PyTorch eager, import time and memory.
+
+    python benches/bench_runtime.py --checkpoint CKPT --bundle BUNDLE [--calls 2000]
+
+One thread for both (onnxruntime intra-op 1, torch.set_num_threads(1)); the
+PyTorch model is built before the timing and run under torch.no_grad(), the
+same command each call. Import time of rprae_rt is measured in a fresh
+interpreter; resident memory after the first act() too.
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+COMMAND = "push red fast"
+
+
+def percentiles(seconds: list[float]) -> tuple[float, float]:
+    ms = np.array(seconds) * 1000
+    return float(np.percentile(ms, 50)), float(np.percentile(ms, 99))
+
+
+def time_calls(f, calls: int) -> list[float]:
+    for _ in range(20):
+        f()
+    out = []
+    for _ in range(calls):
+        t = time.perf_counter()
+        f()
+        out.append(time.perf_counter() - t)
+    return out
+
+
+def fresh(code: str) -> str:
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--checkpoint", required=True)
+    ap.add_argument("--bundle", required=True)
+    ap.add_argument("--calls", type=int, default=2000)
+    args = ap.parse_args()
+
+    import_s = min(float(fresh("import time; t = time.perf_counter(); import rprae_rt; print(time.perf_counter() - t)")) for _ in range(5))
+    rss = fresh(
+        f"import resource, rprae_rt; m = rprae_rt.load({args.bundle!r}); m.act({COMMAND!r}); "
+        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)"
+    )
+
+    import rprae_rt
+
+    model = rprae_rt.load(args.bundle)
+    ours = time_calls(lambda: model.act(COMMAND), args.calls)
+
+    import torch
+
+    from rprae_train import checkpoint
+    from rprae_train.synonyms import TOKENS
+
+    torch.set_num_threads(1)
+    net, _ = checkpoint.load_model(args.checkpoint)
+    ids = torch.tensor([[TOKENS.index(w) for w in COMMAND.split()]])
+    start = torch.from_numpy(np.asarray(model.bundle.manifest["initial_posture"], np.float32))[None]
+    image = torch.from_numpy(np.asarray(model.bundle.manifest["scenes"]["red,yellow"], np.float32))[None]
+
+    def torch_act() -> None:
+        with torch.no_grad():
+            net.act(net.encode_description(ids), start, image)
+
+    eager = time_calls(torch_act, max(200, args.calls // 5))
+    o50, o99 = percentiles(ours)
+    t50, t99 = percentiles(eager)
+    print(f"act({COMMAND!r}) on one thread, {len(ours)} calls (torch {len(eager)})")
+    print()
+    print("| implementation | p50 ms | p99 ms | x rprae_rt (p50) |")
+    print("|---|---|---|---|")
+    print(f"| rprae_rt (onnxruntime) | {o50:.3f} | {o99:.3f} | 1.0 |")
+    print(f"| PyTorch eager, no_grad | {t50:.3f} | {t99:.3f} | {t50 / o50:.1f} |")
+    print()
+    print(f"import rprae_rt: {import_s:.3f} s (best of 5 fresh interpreters; target <= 0.3 s)")
+    print(f"resident memory after the first act(): {float(rss):.0f} MiB (max RSS)")
+    print(f"targets: p50 <= 1 ms: {'met' if o50 <= 1 else 'NOT met'}; >= 10x torch eager: {'met' if t50 / o50 >= 10 else 'NOT met'} ({t50 / o50:.1f}x)")
+
+
+if __name__ == "__main__":
+    main()
