@@ -3,12 +3,11 @@
     python benches/bench_train.py [--data PATH] [--presets tiny,cpu,paper] [--threads 1,2]
     python benches/bench_train.py --quick        # tiny preset, a few iterations (run by the tests)
 
-Each preset trains rPRAE on fold 1 with GloVe 6B 50d; after two warm-up
-iterations, the median of the timed iterations is reported, then one profiled
-iteration splits it into the parts labelled in rprae_train (batch, the three
-forward parts, backward, optimizer). The paper preset's full fold
-(17,300 iterations) and the five-fold reproduction of rPRAE and PRAE
-(2 models x 5 folds) are extrapolated from the per-iteration figure.
+Each preset trains rPRAE on fold 1 with GloVe 6B 50d: the median time of an
+autoencoder iteration and of a retrofit iteration of Algorithm 1, their mean
+weighted by the schedule, and one profiled autoencoder iteration split into
+the parts labelled in rprae_train (batch, the three forward parts, backward,
+optimizer). A fold's time is extrapolated from the mean.
 """
 
 from __future__ import annotations
@@ -29,21 +28,30 @@ from rprae_train import config, data, embeddings, train  # noqa: E402
 PARTS = ("batch", "description forward", "action forward", "binding forward", "backward", "optimizer")
 
 
+def _timed(t: train.Trainer, at: int, n: int) -> list[float]:
+    times = []
+    for _ in range(n):
+        t.iteration = at  # the schedule position decides which part this iteration updates
+        start = time.perf_counter()
+        t.step()
+        times.append(time.perf_counter() - start)
+    return times
+
+
 def measure(preset: str, threads: int, sequences, emb, iterations: int) -> dict[str, float]:
     p = config.preset(preset, embed_dim=emb.dim, threads=threads)
     t = train.Trainer(train.Run("rprae", p, 1, 0, emb), sequences)
     torch.set_num_threads(threads)
-    for _ in range(2):
-        t.step()
-    times = []
-    for _ in range(iterations):
-        start = time.perf_counter()
-        t.step()
-        times.append(time.perf_counter() - start)
+    cfg = p.train
+    ae_at, rf_at = cfg.n_ini + cfg.n_ch, cfg.n_ini  # an autoencoder and a retrofit iteration of Algorithm 1
+    _timed(t, ae_at, 2)
+    ae = statistics.median(_timed(t, ae_at, iterations)) * 1000
+    rf = statistics.median(_timed(t, rf_at, iterations)) * 1000
+    share = sum(train.updates(i, cfg, True)[0] for i in range(cfg.iterations)) / cfg.iterations
     with profile(activities=[ProfilerActivity.CPU]) as prof:
-        t.step()
+        _timed(t, ae_at, 1)
     parts = {e.key: e.cpu_time_total / 1000 for e in prof.key_averages() if e.key in PARTS}
-    return {"ms": statistics.median(times) * 1000, **{k: parts.get(k, 0.0) for k in PARTS}, "iterations": p.train.iterations}
+    return {"ae": ae, "rf": rf, "ms": share * ae + (1 - share) * rf, **{k: parts.get(k, 0.0) for k in PARTS}, "iterations": cfg.iterations}
 
 
 def main() -> None:
@@ -58,18 +66,18 @@ def main() -> None:
     sequences, emb = data.load(args.data), embeddings.load()
     print(f"rPRAE training iteration on the NAO data (fold 1, batch per preset, GloVe 6B 50d); torch {torch.__version__}, {os.cpu_count()} CPUs")
     print()
-    print("| preset | threads | ms / iteration | " + " | ".join(PARTS) + " | one fold | 2 models x 5 folds |")
-    print("|---|---|---|" + "---|" * len(PARTS) + "---|---|")
+    print("| preset | threads | ms autoencoder it. | ms retrofit it. | ms mean (Algorithm 1) | " + " | ".join(PARTS) + " | one rPRAE fold |")
+    print("|---|---|---|---|---|" + "---|" * len(PARTS) + "---|")
     for name in presets:
         for th in threads:
             n = 3 if args.quick else (5 if name == "paper" else 20)
             r = measure(name, th, sequences, emb, n)
             fold_min = r["ms"] * r["iterations"] / 60_000
             parts = " | ".join(f"{r[k]:.1f}" for k in PARTS)
-            print(f"| {name} | {th} | {r['ms']:.1f} | {parts} | {fold_min:.1f} min | {10 * fold_min / 60:.2f} h |")
+            print(f"| {name} | {th} | {r['ae']:.1f} | {r['rf']:.1f} | {r['ms']:.1f} | {parts} | {fold_min:.1f} min |")
     print()
-    print("Parts are milliseconds of one profiled iteration (profiling adds a little). The last columns assume one process per fold;")
-    print("two folds can run at once on two cores with one thread each.")
+    print("Parts are milliseconds of one profiled autoencoder iteration (profiling adds a little). A retrofit iteration")
+    print("skips the action decoder (its losses do not reach the retrofit layer). PRAE runs autoencoder iterations only.")
 
 
 if __name__ == "__main__":

@@ -18,4 +18,4 @@ def test_quick_bench_prints_a_row_with_every_part(nao_data):
     rows = [line for line in res.stdout.splitlines() if line.startswith("| tiny |")]
     assert len(rows) == 1
     cells = [c.strip() for c in rows[0].strip("|").split("|")]
-    assert float(cells[2]) > 0 and len(cells) == 11
+    assert float(cells[2]) > float(cells[3]) > 0 and len(cells) == 12  # a retrofit iteration skips the action decoder

@@ -96,3 +96,16 @@ def test_description_targets_end_with_bos_eos_and_decoder_is_teacher_forced():
 def test_token_vectors_have_the_configured_shape():
     with pytest.raises(ValueError, match=r"token_vectors must be \(41, 6\), got \(40, 6\)"):
         RPRAE(CFG, torch.zeros(40, 6))
+
+
+def test_the_action_branch_does_not_reach_the_retrofit_layer():
+    """Why a retrofit-only iteration may skip decoding actions: the retrofit gradient is the same."""
+    grads = []
+    for action in (True, False):
+        m, b = model(), batch()
+        losses.compute(m, b, action=action)["total"].backward()
+        grads.append([p.grad.clone() for p in m.retrofit.parameters()])
+    for with_action, without in zip(*grads):
+        assert torch.equal(with_action, without)
+    skipped = losses.compute(model(), batch(), action=False)
+    assert set(skipped) == {"description", "binding", "total"}

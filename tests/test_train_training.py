@@ -163,6 +163,6 @@ class TestRealData:
         p = config.preset("tiny", embed_dim=emb.dim, iterations=150, batch=32)
         t = train.Trainer(train.Run("rprae", p, 4, 0, emb), sequences)
         history = [t.step() for _ in range(150)]
-        first, last = history[:15], history[-15:]
-        for key in ("description", "action", "binding", "total"):
-            assert np.mean([h[key] for h in last]) < 0.9 * np.mean([h[key] for h in first]), key
+        first, last = history[:30], history[-30:]
+        for key in ("description", "action", "binding"):  # action: on the autoencoder iterations, where it is computed
+            assert np.mean([h[key] for h in last if key in h]) < 0.9 * np.mean([h[key] for h in first if key in h]), key

@@ -37,25 +37,33 @@ def binding(z_act: torch.Tensor, z_dsc: torch.Tensor, same: torch.Tensor, margin
     return by_description + by_action + paired.mean()
 
 
-def compute(model: RPRAE, batch: Batch) -> dict[str, torch.Tensor]:
-    """The four losses of one batch; 'total' is their sum. Profiler labels name the parts."""
+def compute(model: RPRAE, batch: Batch, *, action: bool = True) -> dict[str, torch.Tensor]:
+    """The losses of one batch; 'total' is their sum. Profiler labels name the parts.
+
+    With ``action=False`` (an iteration that updates only the retrofit layer)
+    the action branch is not decoded and z_act is a constant: neither the
+    joint nor the stop loss reaches the retrofit layer, so its gradient is the
+    same, and an iteration costs about half.
+    """
     with record_function("description forward"):
         table = model.token_table()
         z_dsc = model.encode_description(batch.words, table)
         targets = torch.cat([batch.words, torch.full_like(batch.words[:, :1], BOS_EOS_ID)], dim=1)
         logits = model.description.decode(z_dsc, table, targets=targets)
-        description = F.cross_entropy(logits.reshape(-1, logits.shape[-1]), targets.reshape(-1))
+        out = {"description": F.cross_entropy(logits.reshape(-1, logits.shape[-1]), targets.reshape(-1))}
 
-    with record_function("action forward"):
-        steps = batch.joints.shape[1]
+    with record_function("action forward"), torch.set_grad_enabled(action and torch.is_grad_enabled()):
         z_act = model.action.encode(batch.joints, batch.image, batch.lengths)
-        joints, stop_logits = model.action.decode(z_act, batch.joints[:, 0], batch.image, steps)
-        t = torch.arange(steps, device=joints.device)[None, :]
-        rows = (t >= 1) & (t < batch.lengths[:, None])  # generated rows that exist in the recording
-        action = ((joints - batch.joints) ** 2)[rows].mean()
-        stop = F.binary_cross_entropy_with_logits(stop_logits[:, 1:], (t[:, 1:] >= batch.lengths[:, None] - 1).float())
+        if action:
+            steps = batch.joints.shape[1]
+            joints, stop_logits = model.action.decode(z_act, batch.joints[:, 0], batch.image, steps)
+            t = torch.arange(steps, device=joints.device)[None, :]
+            rows = (t >= 1) & (t < batch.lengths[:, None])  # generated rows that exist in the recording
+            out["action"] = ((joints - batch.joints) ** 2)[rows].mean()
+            out["stop"] = F.binary_cross_entropy_with_logits(stop_logits[:, 1:], (t[:, 1:] >= batch.lengths[:, None] - 1).float())
 
     with record_function("binding forward"):
         same = batch.pattern[:, None] == batch.pattern[None, :]
-        bind = binding(z_act, z_dsc, same, model.cfg.margin)
-    return {"description": description, "action": action, "stop": stop, "binding": bind, "total": description + action + stop + bind}
+        out["binding"] = binding(z_act, z_dsc, same, model.cfg.margin)
+    out["total"] = sum(out.values(), torch.zeros(()))
+    return out

@@ -29,7 +29,6 @@ from rprae_train.folds import Fold
 from rprae_train.model import RPRAE
 from rprae_train.synonyms import TOKENS
 
-LOSSES = ("description", "action", "stop", "binding", "total")
 
 
 def updates(i: int, cfg: TrainConfig, has_retrofit: bool) -> tuple[bool, bool]:
@@ -105,7 +104,7 @@ class Trainer:
         self.model.train()
         with record_function("batch"):
             batch = self.data.batch(self.sample())
-        out = losses.compute(self.model, batch)
+        out = losses.compute(self.model, batch, action=ae)
         self.opt_ae.zero_grad(set_to_none=True)
         if self.opt_rf is not None:
             self.opt_rf.zero_grad(set_to_none=True)
@@ -158,7 +157,8 @@ def _plain(state: Mapping[str, Any]) -> dict[str, Any]:
 def train(run: Run, sequences: list[Sequence], out: Path, *, resume: bool = False, progress: bool = True) -> Path:
     """Train to the preset's iteration count; returns the checkpoint path (out/checkpoint.pt).
 
-    out/log.jsonl gets one line per iteration; a checkpoint is written every
+    out/log.jsonl gets one line per iteration (retrofit-only iterations have no
+    action and stop losses: they are not computed); a checkpoint is written every
     `checkpoint_every` iterations and at the end. With `resume`, an existing
     checkpoint is continued (the log is cut back to it).
     """
@@ -182,7 +182,7 @@ def train(run: Run, sequences: list[Sequence], out: Path, *, resume: bool = Fals
             values = trainer.step()
             f.write(json.dumps({"iteration": trainer.iteration, **values, "seconds": time.perf_counter() - start}) + "\n")
             bar.update(1)
-            bar.set_postfix(dsc=f"{values['description']:.3f}", act=f"{values['action']:.4f}", bind=f"{values['binding']:.3f}")
+            bar.set_postfix(dsc=f"{values['description']:.3f}", act=f"{values.get('action', float('nan')):.4f}", bind=f"{values['binding']:.3f}")
             if trainer.iteration % trainer.cfg.checkpoint_every == 0 or trainer.iteration == total:
                 f.flush()
                 os.fsync(f.fileno())
