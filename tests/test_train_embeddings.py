@@ -13,6 +13,11 @@ from rprae_train import embeddings
 from rprae_train.synonyms import BOS_EOS, TOKENS, WORDS
 
 
+def cosine(emb: embeddings.Embeddings, a: str, b: str) -> float:
+    u, v = emb.table([a, b])
+    return float(u @ v / np.linalg.norm(u) / np.linalg.norm(v))
+
+
 @pytest.fixture(scope="module")
 def glove():
     return embeddings.load()
@@ -38,12 +43,8 @@ class TestGlove:
         assert np.linalg.norm(glove.bos_eos()) == pytest.approx(mean_norm, rel=1e-5)
 
     def test_synonyms_are_closer_than_other_words(self, glove):
-        def cos(a, b):
-            u, v = glove.table([a, b])
-            return u @ v / np.linalg.norm(u) / np.linalg.norm(v)
-
-        assert cos("thrust", "push") > cos("thrust", "red")
-        assert cos("olive", "green") > cos("olive", "pull")
+        assert cosine(glove, "thrust", "push") > cosine(glove, "thrust", "red")
+        assert cosine(glove, "olive", "green") > cosine(glove, "olive", "pull")
 
     def test_most_frequent_is_file_order(self, glove):
         assert glove.most_frequent(3) == ["the", ",", "."]
@@ -118,13 +119,9 @@ class TestSentenceEncoder:
         assert all(w.isalpha() for w in full.vectors.index_to_key)
 
     def test_synonyms_are_closer_than_words_of_other_kinds(self, full):
-        def cos(a, b):
-            u, v = full.table([a, b])
-            return u @ v / np.linalg.norm(u) / np.linalg.norm(v)
-
-        assert cos("quickly", "fast") > cos("quickly", "red")
-        assert cos("emerald", "green") > cos("emerald", "pull")
-        assert cos("shove", "push") > cos("shove", "yellow")
+        assert cosine(full, "quickly", "fast") > cosine(full, "quickly", "red")
+        assert cosine(full, "emerald", "green") > cosine(full, "emerald", "pull")
+        assert cosine(full, "shove", "push") > cosine(full, "shove", "yellow")
 
     def test_pca_reduces_and_the_table_is_cached(self, tmp_path):
         small = embeddings.sentence_encoder(words=100, dim=12, cache=tmp_path)

@@ -30,7 +30,8 @@ class Bundle:
         return self.path / name
 
 
-def _sha256(path: Path) -> str:
+def sha256(path: Path) -> str:
+    """The hex sha256 of a file, read in 1 MiB blocks."""
     h = hashlib.sha256()
     with open(path, "rb") as f:
         for block in iter(lambda: f.read(1 << 20), b""):
@@ -63,6 +64,6 @@ def read(path: str | os.PathLike[str]) -> Bundle:
         f = root / name
         if not f.is_file():
             raise FileNotFoundError(f"bundle file missing: {f}")
-        if _sha256(f) != digest:
+        if sha256(f) != digest:
             raise ValueError(f"{f}: sha256 does not match the manifest (the file is corrupt or was changed)")
     return Bundle(root, manifest)

@@ -150,7 +150,7 @@ def sentence_encoder(*, words: int = 50_000, dim: int | None = None, cache: Path
     path = folder / f"{SENTENCE_ENCODER}-{words}-{dim or 384}.bin"
     if path.is_file():
         return Embeddings(from_file(path, format="word2vec-binary").vectors, name)
-    vocabulary = _frequent_words(words)
+    vocabulary = frequent_words(glove_6b_50d(), words)  # GloVe's file is in frequency order
     table = _encode(vocabulary)
     if dim is not None:
         table = _pca(table, dim)
@@ -163,15 +163,14 @@ def sentence_encoder(*, words: int = 50_000, dim: int | None = None, cache: Path
     return Embeddings(kv, name)
 
 
-def _frequent_words(n: int) -> list[str]:
-    """The 40 words, then the n most frequent alphabetic words of GloVe 6B (its file is in frequency order)."""
-    glove = glove_6b_50d()
+def frequent_words(emb: Embeddings, n: int) -> list[str]:
+    """The 40 words, then the n most frequent lowercase alphabetic words of `emb` (its file order)."""
     chosen = list(WORDS)
     seen = set(chosen)
-    for w in glove.vectors.index_to_key:
+    for w in emb.vectors.index_to_key:
         if len(chosen) >= len(WORDS) + n:
             break
-        if w.isalpha() and w not in seen:
+        if isinstance(w, str) and w.isalpha() and w.islower() and w not in seen:
             chosen.append(w)
             seen.add(w)
     return chosen

@@ -19,7 +19,6 @@ and the initial posture (mean first row).
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 import warnings
@@ -30,14 +29,14 @@ import numpy as np
 import torch
 from torch import nn
 
+from rprae_rt.bundle import FORMAT_VERSION, GRAPHS, sha256
 from rprae_train import checkpoint
 from rprae_train.data import ARRANGEMENTS, Sequence
-from rprae_train.embeddings import Embeddings
+from rprae_train.embeddings import Embeddings, frequent_words
 from rprae_train.model import DESCRIPTION_LENGTH, RPRAE
 from rprae_train.synonyms import BOS_EOS, COLORS, TOKENS, WORDS, group_of
 
 OPSET = 17
-FORMAT_VERSION = 1
 
 
 class _Retrofit(nn.Module):
@@ -107,26 +106,6 @@ def _graphs(m: RPRAE) -> dict[str, tuple[nn.Module, tuple[torch.Tensor, ...], li
     }
 
 
-def _sha256(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
-
-
-def vocabulary(emb: Embeddings, n_frequent: int) -> list[str]:
-    """The 40 words, then the n most frequent alphabetic words of the embeddings."""
-    words, seen = list(WORDS), set(WORDS)
-    for w in emb.vectors.index_to_key:
-        if len(words) >= len(WORDS) + n_frequent:
-            break
-        if isinstance(w, str) and w.isalpha() and w.islower() and w not in seen:
-            words.append(w)
-            seen.add(w)
-    return words
-
-
 def export_bundle(ckpt: Path, emb: Embeddings, sequences: list[Sequence], out: Path, *, n_frequent: int = 50_000, evaluation: dict[str, Any] | None = None) -> Path:
     """Write the bundle folder `out` (its manifest last, atomically); returns the manifest's path."""
     model, meta = checkpoint.load_model(ckpt)
@@ -138,11 +117,12 @@ def export_bundle(ckpt: Path, emb: Embeddings, sequences: list[Sequence], out: P
         warnings.simplefilter("ignore")  # the exporter's notes on tracing
         for name, (module, args, inputs, outputs, axes) in _graphs(model).items():
             torch.onnx.export(module.eval(), args, str(out / name), input_names=inputs, output_names=outputs, dynamic_axes=axes, opset_version=OPSET, dynamo=False)
-    words = vocabulary(emb, n_frequent)
+    words = frequent_words(emb, n_frequent)
     np.save(out / "embeddings.npy", emb.table(words).astype(np.float16))
     scenes = {f"{l},{r}": np.mean([s.image for s in sequences if (s.left_color, s.right_color) == (l, r)], axis=0).tolist() for l, r in ARRANGEMENTS}
-    for name in (*_graphs(model), "embeddings.npy"):
-        files[name] = _sha256(out / name)
+    assert tuple(_graphs(model)) == GRAPHS, "the runtime expects these graphs"
+    for name in (*GRAPHS, "embeddings.npy"):
+        files[name] = sha256(out / name)
     manifest = {
         "format_version": FORMAT_VERSION,
         "opset": OPSET,
