@@ -46,5 +46,18 @@ def test_descriptions_by_unseen_words():
 
 
 def test_fold_range():
-    with pytest.raises(ValueError, match="1..5, got 0"):
-        folds.Fold(0)
+    with pytest.raises(ValueError, match="1..5, got 6"):
+        folds.Fold(6)
+    with pytest.raises(ValueError, match="1..5, got -1"):
+        folds.Fold(-1)
+
+
+@pytest.mark.nao
+def test_fold_0_holds_nothing_out_and_can_train_on_every_action(sequences):
+    fold = folds.Fold(0)
+    assert fold.unseen == frozenset()
+    assert len(fold.training_pairs(sequences)) == 54 * 6 * 125
+    everything = fold.training_pairs(sequences, "all")
+    assert len(everything) == 72 * 6 * 125 and {sequences[i].split for i, _ in everything} == {"train", "test"}
+    with pytest.raises(ValueError, match="actions must be 'train' or 'all'"):
+        fold.training_pairs(sequences, "some")  # type: ignore[arg-type]

@@ -69,7 +69,8 @@ def _training(command: str) -> Callable[[argparse.Namespace], int]:
 def _add_train(sub: Any) -> None:
     p = sub.add_parser("train", help="train rPRAE or PRAE on one fold of the NAO data")
     p.add_argument("--data", help="the NAO dataset (PRAE layout); default $RPRAE_DATA")
-    p.add_argument("--fold", type=int, required=True, choices=range(1, 6), metavar="K", help="hold word set K (1..5) out")
+    p.add_argument("--fold", type=int, required=True, choices=range(0, 6), metavar="K", help="hold word set K (1..5) out; 0 holds none out")
+    p.add_argument("--all-actions", action="store_true", help="train on the test actions too (with --fold 0: the most capable model, for a bundle)")
     p.add_argument("--model", choices=["rprae", "prae"], default="rprae")
     p.add_argument("--preset", default="cpu", help="paper, cpu (default) or tiny")
     p.add_argument("--embeddings", default="glove-6b-50d", help="glove-6b-50d, minilm-l6-v2, minilm-l6-v2-pca<D>, or the path of a word2vec / GloVe / fastText file")

@@ -33,6 +33,7 @@ from rprae_rt.bundle import FORMAT_VERSION, GRAPHS, sha256
 from rprae_train import checkpoint
 from rprae_train.data import ARRANGEMENTS, Sequence
 from rprae_train.embeddings import Embeddings, frequent_words
+from rprae_train.folds import Fold
 from rprae_train.model import DESCRIPTION_LENGTH, RPRAE
 from rprae_train.synonyms import BOS_EOS, COLORS, TOKENS, WORDS, group_of
 
@@ -139,7 +140,7 @@ def export_bundle(ckpt: Path, emb: Embeddings, sequences: list[Sequence], out: P
         "stop_threshold": model.cfg.stop_threshold,
         "scenes": scenes,
         "initial_posture": np.mean([s.joints[0] for s in sequences], axis=0).astype(float).tolist(),
-        "training": {k: meta[k] for k in ("model", "preset", "fold", "seed", "model_config", "train_config", "embeddings", "iteration")},
+        "training": {k: meta.get(k) for k in ("model", "preset", "fold", "actions", "seed", "model_config", "train_config", "embeddings", "iteration")},
         "evaluation": evaluation or {},
     }
     path = out / "manifest.json"
@@ -150,7 +151,4 @@ def export_bundle(ckpt: Path, emb: Embeddings, sequences: list[Sequence], out: P
 
 
 def _held_out(meta: dict[str, Any]) -> frozenset[str]:
-    from rprae_train.synonyms import word_set
-
-    fold = int(meta["fold"])
-    return frozenset() if fold == 0 else word_set(fold)
+    return Fold(int(meta["fold"])).unseen

@@ -5,6 +5,10 @@ a description fed to the encoder nor as a decoder target. Training pairs are
 every training action (54 patterns x 6 sessions) with every description whose
 three words all come from the other four sets (4^3 = 64). Evaluation splits
 descriptions by how many of their words are unseen (0..3).
+
+Fold 0 holds nothing out: with ``actions="all"`` it trains on every action
+pattern and every word, the most capable model (for a shipped bundle; the
+cross-validation folds are its honest estimate).
 """
 
 from __future__ import annotations
@@ -13,6 +17,7 @@ import itertools
 from collections import Counter
 from collections.abc import Iterator
 from dataclasses import dataclass
+from typing import Literal
 
 from rprae_train.data import Sequence
 from rprae_train.synonyms import GROUPS, N_SETS, word_set
@@ -20,18 +25,22 @@ from rprae_train.synonyms import GROUPS, N_SETS, word_set
 Description = tuple[str, str, str]
 
 
+Actions = Literal["train", "all"]
+
+
 @dataclass(frozen=True)
 class Fold:
-    """Fold k (1..5): word set k is unseen."""
+    """Fold k (1..5): word set k is unseen; fold 0: none is."""
 
     k: int
 
     def __post_init__(self) -> None:
-        word_set(self.k)  # checks the range
+        if self.k != 0:
+            word_set(self.k)  # checks the range
 
     @property
     def unseen(self) -> frozenset[str]:
-        return word_set(self.k)
+        return word_set(self.k) if self.k else frozenset()
 
     def words(self, group: str, *, seen: bool | None = None) -> tuple[str, ...]:
         """The words of a synonym group: all, only the seen or only the unseen ones."""
@@ -46,9 +55,11 @@ class Fold:
     def n_unseen(self, description: Description) -> int:
         return sum(w in self.unseen for w in description)
 
-    def training_pairs(self, sequences: list[Sequence]) -> list[tuple[int, Description]]:
-        """(index into `sequences`, description) for every training action and seen description."""
-        return [(i, d) for i, s in enumerate(sequences) if s.split == "train" for d in self.descriptions(s, seen=True)]
+    def training_pairs(self, sequences: list[Sequence], actions: Actions = "train") -> list[tuple[int, Description]]:
+        """(index into `sequences`, description) for every training action (or every action) and seen description."""
+        if actions not in ("train", "all"):
+            raise ValueError(f"actions must be 'train' or 'all', got {actions!r}")
+        return [(i, d) for i, s in enumerate(sequences) if actions == "all" or s.split == "train" for d in self.descriptions(s, seen=True)]
 
     def description_counts(self, sequences: list[Sequence], session: str) -> Counter[tuple[str, bool]]:
         """Table II for one session: (action split, description fully seen?) -> number of description patterns."""

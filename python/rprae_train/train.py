@@ -25,7 +25,7 @@ from rprae_train import checkpoint, losses
 from rprae_train.config import Preset, TrainConfig
 from rprae_train.data import Sequence
 from rprae_train.embeddings import Embeddings
-from rprae_train.folds import Fold
+from rprae_train.folds import Actions, Fold
 from rprae_train.model import RPRAE
 from rprae_train.synonyms import TOKENS
 
@@ -44,8 +44,8 @@ def updates(i: int, cfg: TrainConfig, has_retrofit: bool) -> tuple[bool, bool]:
 class PairData:
     """One fold's training pairs as tensors; `batch(idx)` gathers a Batch."""
 
-    def __init__(self, sequences: list[Sequence], fold: Fold) -> None:
-        pairs = fold.training_pairs(sequences)
+    def __init__(self, sequences: list[Sequence], fold: Fold, actions: Actions = "train") -> None:
+        pairs = fold.training_pairs(sequences, actions)
         if not pairs:
             raise ValueError(f"fold {fold.k} has no training pairs: are there training actions in the data?")
         steps = max(len(s.joints) for s in sequences)
@@ -76,6 +76,7 @@ class Run:
     fold: int
     seed: int
     embeddings: Embeddings
+    actions: Actions = "train"  # "all": train on the test actions too (fold 0, for a shipped model)
 
 
 class Trainer:
@@ -87,7 +88,7 @@ class Trainer:
         # Its default NaN-filling of every new tensor cost 80% of an iteration; results do not depend on it.
         torch.utils.deterministic.fill_uninitialized_memory = False  # type: ignore[attr-defined]
         torch.manual_seed(run.seed)
-        self.data = PairData(sequences, Fold(run.fold))
+        self.data = PairData(sequences, Fold(run.fold), run.actions)
         vectors = torch.from_numpy(run.embeddings.table(TOKENS))
         self.model = RPRAE(run.preset.model, vectors)
         self.opt_ae = torch.optim.Adam(self.model.autoencoder_parameters(), lr=self.cfg.lr)
@@ -123,6 +124,7 @@ class Trainer:
             "model": self.run.model,
             "preset": self.run.preset.name,
             "fold": self.run.fold,
+            "actions": self.run.actions,
             "seed": self.run.seed,
             "model_config": self.run.preset.model.to_dict(),
             "train_config": self.cfg.to_dict(),
@@ -137,7 +139,7 @@ class Trainer:
 
     def restore(self, state: dict[str, Any]) -> None:
         mine = self.state()
-        for key in ("model", "preset", "fold", "seed", "model_config", "train_config", "embeddings"):
+        for key in ("model", "preset", "fold", "actions", "seed", "model_config", "train_config", "embeddings"):
             if state[key] != mine[key]:
                 raise ValueError(f"cannot resume: the checkpoint's {key} is {state[key]!r}, this run's is {mine[key]!r}")
         self.model.load_state_dict(state["model_state"])
