@@ -26,3 +26,29 @@ def test_missing_data_is_a_clear_error(tmp_path):
     res = rprae("dtw", "--data", str(tmp_path))
     assert res.returncode == 2
     assert "is not a NAO dataset" in res.stderr and "Traceback" not in res.stderr
+
+
+@pytest.mark.nao
+def test_act_and_describe_with_a_bundle(tiny_bundle, tmp_path):
+    import json
+
+    import numpy as np
+
+    bundle = str(tiny_bundle[1])
+    res = rprae("act", "push red fast", "--bundle", bundle, "--plot", str(tmp_path / "act.png"))
+    assert res.returncode == 0, res.stderr
+    assert "'push red fast' in scene (red, yellow):" in res.stdout and "push -> push" in res.stdout
+    assert (tmp_path / "act.png").stat().st_size > 1000
+    res = rprae("act", "shove reddish speedily", "--bundle", bundle, "--scene", "green,red", "--json")
+    out = json.loads(res.stdout)
+    assert out["steps"] == len(out["joints"]) and [g["word"] for g in out["grounding"]] == ["shove", "reddish", "speedily"]
+    np.save(tmp_path / "a.npy", np.array(out["joints"]))
+    res = rprae("describe", str(tmp_path / "a.npy"), "--bundle", bundle, "--scene", "green,red")
+    assert res.returncode == 0 and len(res.stdout.split()) <= 4
+
+
+def test_act_errors_are_one_line(tmp_path):
+    res = rprae("act", "push red fast", "--bundle", str(tmp_path))
+    assert res.returncode == 2 and "manifest.json is missing" in res.stderr and "Traceback" not in res.stderr
+    res = rprae("act", "push red fast", "--bundle", str(tmp_path), "--scene", "red")
+    assert res.returncode == 2 and "a scene is LEFT,RIGHT cube colors" in res.stderr

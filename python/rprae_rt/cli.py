@@ -30,6 +30,68 @@ def _dtw(args: argparse.Namespace) -> int:
     return 0
 
 
+def _scene(text: str) -> tuple[str, str]:
+    parts = [p.strip() for p in text.split(",")]
+    if len(parts) != 2 or not all(parts):
+        raise argparse.ArgumentTypeError(f"a scene is LEFT,RIGHT cube colors, e.g. red,yellow; got {text!r}")
+    return parts[0], parts[1]
+
+
+def _act(args: argparse.Namespace) -> int:
+    import json
+
+    from rprae_rt.model import load
+
+    model = load(args.bundle)
+    action = model.act(args.text, scene=args.scene)
+    if args.json:
+        print(json.dumps({
+            "words": action.words,
+            "steps": action.steps,
+            "grounding": [{"word": g.word, "nearest": g.nearest, "similarity": g.similarity} for g in action.grounding],
+            "joints": action.joints.tolist(),
+        }))
+    else:
+        print(f"{' '.join(action.words)!r} in scene ({args.scene[0]}, {args.scene[1]}): {action.steps} steps")
+        for g in action.grounding:
+            print(f"  {g.word:>12} -> {g.nearest:<10} (cosine {g.similarity:.3f})")
+        np.set_printoptions(precision=3, suppress=True, linewidth=120)
+        print(action.joints)
+    if args.plot:
+        _plot(action.joints, f"{' '.join(action.words)} ({action.steps} steps)", args.plot)
+    return 0
+
+
+def _plot(joints: np.ndarray, title: str, path: str) -> None:
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ModuleNotFoundError:
+        raise ValueError("--plot needs matplotlib: pip install matplotlib") from None
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.5), sharey=True)
+    for ax, (side, cols) in zip(axes, (("left arm", range(5)), ("right arm", range(5, 10)))):
+        for c in cols:
+            ax.plot(joints[:, c], label=f"joint {c}")
+        ax.set_title(side)
+        ax.set_xlabel("step")
+        ax.legend(fontsize=7)
+    axes[0].set_ylabel("normalized angle")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def _describe(args: argparse.Namespace) -> int:
+    from rprae_rt.model import load
+
+    joints = np.load(args.file) if args.file.endswith(".npy") else np.loadtxt(args.file, ndmin=2)
+    print(load(args.bundle).describe(joints, scene=args.scene))
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="rprae", description="rPRAE: language-grounded robot actions")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -38,6 +100,18 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--local", choices=["euclidean", "sqeuclidean"], default="euclidean")
     p.add_argument("--dtype", choices=["float64", "float32"], default="float64")
     p.set_defaults(run=_dtw)
+    p = sub.add_parser("act", help="turn a command into a joint trajectory with an exported bundle")
+    p.add_argument("text", help='e.g. "push red fast"')
+    p.add_argument("--bundle", required=True, help="an exported bundle folder (python export/to_onnx.py)")
+    p.add_argument("--scene", type=_scene, default=("red", "yellow"), help="LEFT,RIGHT cube colors (default red,yellow)")
+    p.add_argument("--json", action="store_true", help="print JSON instead of text")
+    p.add_argument("--plot", help="also plot the joints to this PNG")
+    p.set_defaults(run=_act)
+    p = sub.add_parser("describe", help="describe a trajectory (text matrix or .npy, T x 10) in words")
+    p.add_argument("file")
+    p.add_argument("--bundle", required=True)
+    p.add_argument("--scene", type=_scene, default=("red", "yellow"))
+    p.set_defaults(run=_describe)
     _add_train(sub)
     args = parser.parse_args(argv)
     try:
