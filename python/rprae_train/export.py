@@ -113,17 +113,16 @@ def export_bundle(ckpt: Path, emb: Embeddings, sequences: list[Sequence], out: P
     if emb.record().to_dict() != meta["embeddings"]:
         raise ValueError(f"{ckpt} was trained with embeddings {meta['embeddings']}, not {emb.record().to_dict()}")
     out.mkdir(parents=True, exist_ok=True)
-    files: dict[str, str] = {}
+    graphs = _graphs(model)
+    assert tuple(graphs) == GRAPHS, "the runtime expects these graphs"
     with torch.no_grad(), warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the exporter's notes on tracing
-        for name, (module, args, inputs, outputs, axes) in _graphs(model).items():
+        for name, (module, args, inputs, outputs, axes) in graphs.items():
             torch.onnx.export(module.eval(), args, str(out / name), input_names=inputs, output_names=outputs, dynamic_axes=axes, opset_version=OPSET, dynamo=False)
     words = frequent_words(emb, n_frequent)
     np.save(out / "embeddings.npy", emb.table(words).astype(np.float16))
     scenes = {f"{l},{r}": np.mean([s.image for s in sequences if (s.left_color, s.right_color) == (l, r)], axis=0).tolist() for l, r in ARRANGEMENTS}
-    assert tuple(_graphs(model)) == GRAPHS, "the runtime expects these graphs"
-    for name in (*GRAPHS, "embeddings.npy"):
-        files[name] = sha256(out / name)
+    files = {name: sha256(out / name) for name in (*GRAPHS, "embeddings.npy")}
     manifest = {
         "format_version": FORMAT_VERSION,
         "opset": OPSET,
