@@ -73,3 +73,26 @@ def test_export_script_refuses_a_missing_checkpoint(tmp_path):
     script = Path(__file__).resolve().parents[1] / "export" / "to_onnx.py"
     res = subprocess.run([sys.executable, str(script), "--checkpoint", str(tmp_path / "none.pt"), "--out", str(tmp_path / "b")], capture_output=True, text=True)
     assert res.returncode == 2 and "checkpoint not found" in res.stderr
+
+
+def test_manifest_evaluation_is_computed_on_the_bundle_and_agrees_with_the_checkpoint(tiny_bundle, nao_data, tmp_path):
+    import shutil
+
+    from rprae_train import evaluate, export
+
+    ckpt, bundle = tiny_bundle
+    copy = tmp_path / "bundle"
+    shutil.copytree(bundle, copy)
+    seqs = data.load(nao_data)
+    stored = export.add_evaluation(copy / "manifest.json", seqs)
+    assert json.loads((copy / "manifest.json").read_text())["evaluation"] == stored
+    assert stored["fold"] == 2 and stored["actions_trained_on"] == "train"
+    torch_side = json.loads(json.dumps(evaluate.checkpoint_report(ckpt, seqs)["summary"]))
+    for split in ("train", "test"):
+        ours, theirs = stored["summary"][split], torch_side[split]
+        assert ours["experiment1"] == pytest.approx(theirs["experiment1"], abs=0.01)
+        for n in ("0", "1", "2", "3"):
+            assert ours["dtw"][n] == pytest.approx(theirs["dtw"][n], rel=1e-3)
+            assert ours["speed"][n] == pytest.approx(theirs["speed"][n], abs=0.01)
+            assert ours["proxy"][n] == pytest.approx(theirs["proxy"][n], abs=0.01)
+    assert set(stored["test_by_unseen_word"]) == {words[1] for words in GROUPS.values()}  # word set 2

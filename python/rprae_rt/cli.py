@@ -40,10 +40,9 @@ def _scene(text: str) -> tuple[str, str]:
 def _act(args: argparse.Namespace) -> int:
     import json
 
-    from rprae_rt.model import load
+    from rprae_rt.default import act
 
-    model = load(args.bundle)
-    action = model.act(args.text, scene=args.scene)
+    action = act(args.text, scene=args.scene, bundle=args.bundle)
     if args.json:
         print(json.dumps({
             "words": action.words,
@@ -85,10 +84,15 @@ def _plot(joints: np.ndarray, title: str, path: str) -> None:
 
 
 def _describe(args: argparse.Namespace) -> int:
-    from rprae_rt.model import load
+    from rprae_rt.default import describe
 
-    joints = np.load(args.file) if args.file.endswith(".npy") else np.loadtxt(args.file, ndmin=2)
-    print(load(args.bundle).describe(joints, scene=args.scene))
+    try:
+        joints = np.load(args.file) if args.file.endswith(".npy") else np.loadtxt(args.file, ndmin=2)
+    except (OSError, ValueError) as e:
+        if isinstance(e, FileNotFoundError):
+            raise
+        raise ValueError(f"{args.file}: not a T x 10 trajectory (text matrix or .npy): {e}") from None
+    print(describe(joints, scene=args.scene, bundle=args.bundle))
     return 0
 
 
@@ -102,14 +106,14 @@ def main(argv: list[str] | None = None) -> int:
     p.set_defaults(run=_dtw)
     p = sub.add_parser("act", help="turn a command into a joint trajectory with an exported bundle")
     p.add_argument("text", help='e.g. "push red fast"')
-    p.add_argument("--bundle", required=True, help="an exported bundle folder (python export/to_onnx.py)")
+    p.add_argument("--bundle", help="an exported bundle folder (python export/to_onnx.py); default: the model shipped with rprae")
     p.add_argument("--scene", type=_scene, default=("red", "yellow"), help="LEFT,RIGHT cube colors (default red,yellow)")
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.add_argument("--plot", help="also plot the joints to this PNG")
     p.set_defaults(run=_act)
     p = sub.add_parser("describe", help="describe a trajectory (text matrix or .npy, T x 10) in words")
     p.add_argument("file")
-    p.add_argument("--bundle", required=True)
+    p.add_argument("--bundle", help="an exported bundle folder; default: the model shipped with rprae")
     p.add_argument("--scene", type=_scene, default=("red", "yellow"))
     p.set_defaults(run=_describe)
     _add_train(sub)
@@ -163,6 +167,17 @@ def _add_train(sub: Any) -> None:
     p.add_argument("--data", help="the NAO dataset (PRAE layout); default $RPRAE_DATA")
     p.add_argument("--json", help="also write the summary here")
     p.set_defaults(run=_training("evaluate"))
+    p = sub.add_parser("reproduce", help="the paper's experiments: every model on every fold, trained in parallel, evaluated, reported in OUT/report.md")
+    p.add_argument("--data", help="the NAO dataset (PRAE layout); default $RPRAE_DATA")
+    p.add_argument("--out", required=True, help="folder for the runs, the figures and report.md; an existing one is resumed")
+    p.add_argument("--preset", default="cpu", help="paper, cpu (default) or tiny")
+    p.add_argument("--folds", default="1,2,3,4,5", help="comma-separated folds (default all five)")
+    p.add_argument("--jobs", type=int, help="training processes at a time (default: the number of CPUs)")
+    p.add_argument("--embeddings", default="glove-6b-50d,minilm-l6-v2-pca50", help="comma-separated embeddings to compare (rPRAE and PRAE each)")
+    p.add_argument("--ablation", default=None, help="embeddings of the joint-schedule ablation (default: the first of --embeddings; 'none' skips it)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(run=_training("reproduce"))
 
 
 if __name__ == "__main__":

@@ -7,6 +7,7 @@ reused; `act` and `describe` are safe to call from several threads.
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence as Seq
 from dataclasses import dataclass
 from typing import Any
 
@@ -105,23 +106,47 @@ class Model:
             color = groups.get(words[1], groups.get(grounding[1].nearest))  # Table I's group, else the grounding's
             if color in self.bundle.manifest["colors"] and color not in scene:
                 raise ValueError(f"{words[1]!r} reads as {color}, which is not in the scene ({scene[0]}, {scene[1]})")
-        sequence = np.concatenate([embedded, embedded[:1]])[None]
+        joints = self._generate(embedded[None], image[None], self._start[None])[0]
+        return Action(joints, len(joints), tuple(words), grounding)
+
+    def act_batch(self, commands: Seq[Seq[str]], images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
+        """B commands (3 known words each), initial images (B, 10), initial postures (B, 10) ->
+        B trajectories (T_i, 10) float32. `act` for many at once, without its checks (for evaluation)."""
+        if not commands:
+            return []
+        vectors = np.stack([np.stack([self._bos, *[self._vector(w) for w in c]]) for c in commands])
+        embedded = self._retrofit(vectors.reshape(-1, vectors.shape[2])).reshape(vectors.shape)
+        return self._generate(embedded, np.asarray(images, np.float32), np.asarray(starts, np.float32))
+
+    def _generate(self, embedded: np.ndarray, images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
+        """Retrofitted <BOS> w1 w2 w3 (B, 4, E) -> trajectories cut at the first stop."""
+        sequence = np.concatenate([embedded, embedded[:, :1]], axis=1)  # <EOS> is the BOS vector
         z = self._run("description_encoder.onnx", words=sequence)[0]
-        joints, stop = self._run("action_decoder.onnx", z=z, start=self._start[None], image=image[None])
-        steps = _length(stop[0], float(self.bundle.manifest["stop_threshold"]))
-        return Action(joints[0, :steps].astype(np.float32), steps, tuple(words), grounding)
+        joints, stop = self._run("action_decoder.onnx", z=z, start=starts, image=images)
+        threshold = float(self.bundle.manifest["stop_threshold"])
+        return [j[: _length(s, threshold)].astype(np.float32) for j, s in zip(joints, stop)]
 
     def describe(self, joints: Any, scene: Scene = ("red", "yellow")) -> str:
         """A trajectory (T, 10) in normalized units -> words, e.g. "push red fast"."""
         traj = _arrays.trajectory(joints, "joints").astype(np.float32)
         if traj.shape[1] != 10 or len(traj) == 0 or not np.isfinite(traj).all():
             raise ValueError(f"joints must be a non-empty (T, 10) array of finite values, got shape {traj.shape}")
-        image = self._image(scene)
-        z = self._run("action_encoder.onnx", joints=traj[None], image=image[None], lengths=np.array([len(traj)], np.int64))[0]
-        tokens = self._run("description_decoder.onnx", z=z)[0][0]
-        words = [self._tokens[int(t)] for t in tokens]
+        words = self.describe_batch([traj], self._image(scene)[None])[0]
         end = self.bundle.manifest["bos_eos_token"]
         return " ".join(words[: words.index(end)] if end in words else words)
+
+    def describe_batch(self, trajectories: Seq[np.ndarray], images: np.ndarray) -> list[tuple[str, ...]]:
+        """B trajectories (T_i, 10) and initial images (B, 10) -> the 4 tokens decoded for each
+        (three words and, when right, the end token). `describe` for many at once, without its checks."""
+        if not trajectories:
+            return []
+        lengths = np.array([len(t) for t in trajectories], np.int64)
+        padded = np.zeros((len(trajectories), int(lengths.max()), 10), np.float32)
+        for k, t in enumerate(trajectories):
+            padded[k, : len(t)] = t
+        z = self._run("action_encoder.onnx", joints=padded, image=np.asarray(images, np.float32), lengths=lengths)[0]
+        tokens = self._run("description_decoder.onnx", z=z)[0]
+        return [tuple(self._tokens[int(t)] for t in row) for row in tokens]
 
 
 def _length(stop: np.ndarray, threshold: float) -> int:

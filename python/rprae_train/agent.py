@@ -1,4 +1,4 @@
-"""A trained RPRAE model as an evaluation `Agent` (batched, no gradients)."""
+"""Evaluation `Agent`s: a trained RPRAE model (torch, no gradients) or an exported bundle (onnxruntime)."""
 
 from __future__ import annotations
 
@@ -6,6 +6,8 @@ import os
 
 import numpy as np
 import torch
+
+from rprae_rt.model import Model
 
 from rprae_train import checkpoint
 from rprae_train.folds import Description
@@ -38,3 +40,14 @@ class ModelAgent:
         z = self.model.encode_description(ids)
         joints, lengths = self.model.act(z, torch.from_numpy(np.asarray(starts, np.float32)), torch.from_numpy(np.asarray(images, np.float32)))
         return [j[:n].numpy() for j, n in zip(joints, lengths.tolist())]
+
+
+class BundleAgent:
+    def __init__(self, model: Model) -> None:
+        self.model = model
+
+    def describe(self, joints: list[np.ndarray], images: np.ndarray) -> list[tuple[str, ...]]:
+        return self.model.describe_batch(joints, images)
+
+    def act(self, words: list[Description], images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
+        return self.model.act_batch(words, images, starts)

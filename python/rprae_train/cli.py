@@ -21,29 +21,44 @@ def train_command(args: argparse.Namespace) -> int:
 def evaluate_command(args: argparse.Namespace) -> int:
     import json
 
-    from rprae_train import checkpoint, data, evaluate
-    from rprae_train.agent import ModelAgent
-    from rprae_train.folds import Fold
+    from rprae_train import data, evaluate
 
-    agent = ModelAgent.from_checkpoint(args.checkpoint)
-    meta = checkpoint.read(args.checkpoint)
-    sequences = data.load(args.data)
-    e1 = evaluate.experiment1(agent, sequences)
-    e2 = evaluate.experiment2(agent, sequences, Fold(int(meta["fold"])))
-    table = evaluate.summary(sequences, e1, e2)
+    result = evaluate.checkpoint_report(args.checkpoint, data.load(args.data))
+    meta = result["run"]
     print(f"{meta['model']} fold {meta['fold']} ({meta['preset']}, {meta['embeddings']['name']}, iteration {meta['iteration']}, seed {meta['seed']})")
     print("| actions | Exp. 1 | unseen words | DTW (Metric 1) | speed (Metric 2) | proxy (Metric 3) |")
     print("|---|---|---|---|---|---|")
-    for split, row in table.items():
+    for split, row in result["summary"].items():
         for n in range(4):
             e = f"{row['experiment1']:.1%}" if n == 0 else ""
-            print(f"| {split} | {e} | {n} | {row['dtw'][n]:.2f} | {row['speed'][n]:.1%} | {row['proxy'][n]:.1%} |")  # type: ignore[index]
-    test = [c for c in e2 if sequences[c.index].split == "test"]
-    parts = evaluate.by_parts_of_speech(test)
+            print(f"| {split} | {e} | {n} | {row['dtw'][n]:.2f} | {row['speed'][n]:.1%} | {row['proxy'][n]:.1%} |")
+    parts = result["test_by_parts_of_speech"]
     print("\nproxy (Metric 3) on test actions by unseen parts of speech: " + ", ".join(f"{k} {v:.1%}" for k, v in parts.items()))
-    words = evaluate.by_unseen_word(test, Fold(int(meta["fold"])))
+    words = result["test_by_unseen_word"]
     print("per held-out word on test actions (speed / proxy): " + ", ".join(f"{w} {r['speed']:.0%}/{r['proxy']:.0%}" for w, r in words.items()))
     if args.json:
         with open(args.json, "w") as f:
-            json.dump({"summary": table, "test_by_parts_of_speech": parts, "test_by_unseen_word": words}, f, indent=2)
+            json.dump(result, f, indent=2)
+    return 0
+
+
+def reproduce_command(args: argparse.Namespace) -> int:
+    import os
+
+    from rprae_rt.nao import find_root
+    from rprae_train import config, reproduce
+
+    if args.preset not in config.PRESETS:
+        raise ValueError(f"unknown preset {args.preset!r}; choose from {', '.join(config.PRESETS)}")
+    folds = [int(k) for k in args.folds.split(",")]
+    if not folds or any(not 1 <= k <= 5 for k in folds):
+        raise ValueError(f"--folds takes folds 1..5, got {args.folds!r}")
+    embeddings = [e for e in args.embeddings.split(",") if e]
+    ablation = embeddings[0] if args.ablation is None else None if args.ablation == "none" else args.ablation
+    runs = reproduce.plan(embeddings, folds, ablation)
+    jobs = args.jobs or min(os.cpu_count() or 1, len(runs))
+    if jobs < 1:
+        raise ValueError(f"--jobs must be at least 1, got {jobs}")
+    settings = reproduce.Settings(find_root(args.data), Path(args.out), args.preset, args.seed)
+    print(f"report: {reproduce.reproduce(settings, runs, jobs, progress=not args.quiet)}")
     return 0

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence as Seq
 from dataclasses import dataclass
-from typing import Protocol
+import os
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -134,3 +135,34 @@ def by_unseen_word(cases: list[ActCase], fold: Fold) -> dict[str, dict[str, floa
         cs = [c for c in cases if word in c.description]
         out[word] = {"cases": float(len(cs)), "speed": rate([c.speed_success for c in cs]), "proxy": rate([c.achieved for c in cs])}
     return out
+
+
+def report(agent: Agent, sequences: list[Sequence], fold: Fold) -> dict[str, Any]:
+    """Experiments 1 and 2 as plain data: summary, test_by_parts_of_speech, test_by_unseen_word."""
+    e1 = experiment1(agent, sequences)
+    e2 = experiment2(agent, sequences, fold)
+    test = [c for c in e2 if sequences[c.index].split == "test"]
+    return {
+        "summary": summary(sequences, e1, e2),
+        "test_by_parts_of_speech": by_parts_of_speech(test),
+        "test_by_unseen_word": by_unseen_word(test, fold),
+    }
+
+
+def checkpoint_report(path: str | os.PathLike[str], sequences: list[Sequence]) -> dict[str, Any]:
+    """`report` of a checkpoint on its own fold, with `run`: the checkpoint's metadata."""
+    from rprae_train import checkpoint
+    from rprae_train.agent import ModelAgent
+
+    model, meta = checkpoint.load_model(path)
+    run = {k: meta[k] for k in ("model", "preset", "fold", "actions", "seed", "iteration", "embeddings", "model_config", "train_config")}
+    return {"run": run, **report(ModelAgent(model), sequences, Fold(int(meta["fold"])))}
+
+
+def bundle_report(path: str | os.PathLike[str], sequences: list[Sequence]) -> dict[str, Any]:
+    """`report` of an exported bundle (run by onnxruntime) on the fold it was trained on."""
+    import rprae_rt
+    from rprae_train.agent import BundleAgent
+
+    model = rprae_rt.load(path)
+    return report(BundleAgent(model), sequences, Fold(int(model.bundle.manifest["training"]["fold"])))

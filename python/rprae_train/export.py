@@ -107,7 +107,7 @@ def _graphs(m: RPRAE) -> dict[str, tuple[nn.Module, tuple[torch.Tensor, ...], li
     }
 
 
-def export_bundle(ckpt: Path, emb: Embeddings, sequences: list[Sequence], out: Path, *, n_frequent: int = 50_000, evaluation: dict[str, Any] | None = None) -> Path:
+def export_bundle(ckpt: Path, emb: Embeddings, sequences: list[Sequence], out: Path, *, n_frequent: int = 50_000) -> Path:
     """Write the bundle folder `out` (its manifest last, atomically); returns the manifest's path."""
     model, meta = checkpoint.load_model(ckpt)
     if emb.record().to_dict() != meta["embeddings"]:
@@ -140,13 +140,47 @@ def export_bundle(ckpt: Path, emb: Embeddings, sequences: list[Sequence], out: P
         "scenes": scenes,
         "initial_posture": np.mean([s.joints[0] for s in sequences], axis=0).astype(float).tolist(),
         "training": {k: meta.get(k) for k in ("model", "preset", "fold", "actions", "seed", "model_config", "train_config", "embeddings", "iteration")},
-        "evaluation": evaluation or {},
+        "evaluation": {},  # add_evaluation fills it
     }
     path = out / "manifest.json"
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(manifest, indent=1))
-    os.replace(tmp, path)
+    _write_manifest(path, manifest)
     return path
+
+
+def add_evaluation(manifest_path: Path, sequences: list[Sequence]) -> dict[str, Any]:
+    """Evaluate the bundle itself (onnxruntime) on the fold it was trained on and store the result in its manifest."""
+    from rprae_train import evaluate
+
+    result = evaluate.bundle_report(manifest_path.parent, sequences)
+    manifest = json.loads(manifest_path.read_text())
+    training = manifest["training"]
+    evaluation = {
+        "computed_on": "this bundle (onnxruntime), every recording of the NAO data and every description of each",
+        "fold": training["fold"],
+        "actions_trained_on": training["actions"],
+        "summary": result["summary"],
+        "test_by_unseen_word": result["test_by_unseen_word"],
+    }
+    if training["actions"] == "all" and training["fold"] == 0:
+        evaluation["note"] = "trained on every action and word: these scores are fits, not estimates; the cross-validation report (docs/reproduction/report.md) estimates unseen words"
+    manifest["evaluation"] = _no_nan(evaluation)
+    _write_manifest(manifest_path, manifest)
+    return dict(manifest["evaluation"])
+
+
+def _no_nan(value: Any) -> Any:
+    """JSON has no NaN: a cell without cases (e.g. unseen words when none were held out) becomes null."""
+    if isinstance(value, dict):
+        return {str(k): _no_nan(v) for k, v in value.items()}
+    if isinstance(value, float) and value != value:
+        return None
+    return value
+
+
+def _write_manifest(path: Path, manifest: dict[str, Any]) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(manifest, indent=1, allow_nan=False))
+    os.replace(tmp, path)
 
 
 def _held_out(meta: dict[str, Any]) -> frozenset[str]:

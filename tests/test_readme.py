@@ -1,0 +1,17 @@
+"""The README's quickstart is what CI runs."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def test_ci_runs_exactly_the_readme_test_command():
+    quickstart = (REPO / "README.md").read_text().split("## Quickstart", 1)[1]
+    commands = re.search(r"```sh\n(.*?)```", quickstart, re.S).group(1).strip().splitlines()  # type: ignore[union-attr]
+    install, test = commands
+    ci = [line for line in (REPO / ".ci" / "run").read_text().splitlines() if line and not line.startswith("#")]
+    assert ci[-1] == test
+    assert install.split(" && ")[0] in " ".join(ci).replace("python -m pip install --quiet", "pip install")

@@ -1,0 +1,91 @@
+"""rprae reproduce: a short end-to-end reproduction on the real data writes a complete report, and resumes."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from rprae_rt import cli
+from rprae_train import reproduce
+from rprae_train.reproduce import RunSpec
+
+SECTIONS = (
+    "## The paper's numbers",
+    "## Protocol",
+    "## Targets",
+    "## Table III",
+    "## Table IV",
+    "## Table V",
+    "## Table VI",
+    "## Which pre-trained embeddings",
+    "## Per held-out word",
+    "## Figures",
+    "## Runs",
+)
+
+
+def test_plan_is_rprae_and_prae_per_embeddings_and_fold_plus_the_ablation():
+    runs = reproduce.plan(["a", "b"], [1, 2], ablation="a")
+    assert len(runs) == 2 * 2 * 2 + 2
+    assert RunSpec("rprae", "joint", "a", 2) in runs and RunSpec("prae", "alternate", "b", 1) in runs
+    assert len({r.name for r in runs}) == len(runs)
+    assert reproduce.plan(["a"], [3], ablation=None) == [RunSpec("rprae", "alternate", "a", 3), RunSpec("prae", "alternate", "a", 3)]
+
+
+def test_iterations_reads_the_last_whole_line_of_a_log(tmp_path):
+    log = tmp_path / "log.jsonl"
+    assert reproduce._iterations(log) == 0
+    log.write_text("".join(json.dumps({"iteration": i, "seconds": 0.1}) + "\n" for i in range(1, 200)) + '{"itera')
+    assert reproduce._iterations(log) == 199
+
+
+@pytest.fixture(scope="module")
+def reproduction(nao_data, tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("reproduction")
+    args = ["reproduce", "--data", str(nao_data), "--out", str(out), "--preset", "tiny", "--folds", "4", "--embeddings", "glove-6b-50d", "--jobs", "2", "--quiet"]
+    assert cli.main(args) == 0
+    return out
+
+
+def test_report_has_every_table_figure_and_run(reproduction):
+    report = (reproduction / "report.md").read_text()
+    positions = [report.index(s) for s in SECTIONS]
+    assert positions == sorted(positions)
+    for label in ("rPRAE, glove-6b-50d", "PRAE, glove-6b-50d", "rPRAE, joint schedule (ablation), glove-6b-50d"):
+        assert f"| {label} |" in report
+    for figure in ("cosine", "pca", "trajectories"):
+        assert (reproduction / "figures" / f"{figure}.png").stat().st_size > 10_000
+        assert f"](figures/{figure}.png)" in report
+    for word in ("tardily", "rapidly", "amber", "jostle"):  # word set 4
+        assert f"| {word} | 4 |" in report
+    assert "nan" not in report.lower()
+
+
+def test_evaluations_match_rprae_evaluate(reproduction, nao_data):
+    from rprae_train import data, evaluate
+
+    folder = reproduction / "runs" / "rprae-glove-6b-50d-fold4"
+    stored = json.loads((folder / "evaluation.json").read_text())
+    again = json.loads(json.dumps(evaluate.checkpoint_report(folder / "checkpoint.pt", data.load(nao_data))))
+    assert stored["summary"] == again["summary"] and stored["run"]["fold"] == 4 and stored["run"]["iteration"] == 20
+
+
+def test_an_interrupted_reproduction_resumes_without_retraining(reproduction, nao_data):
+    run = reproduction / "runs" / "prae-glove-6b-50d-fold4"
+    log_before = (run / "log.jsonl").read_text()
+    (run / "evaluation.json").unlink()  # as if killed after training, before its evaluation
+    (reproduction / "report.md").unlink()
+    args = ["reproduce", "--data", str(nao_data), "--out", str(reproduction), "--preset", "tiny", "--folds", "4", "--embeddings", "glove-6b-50d", "--jobs", "1", "--quiet"]
+    assert cli.main(args) == 0
+    assert (run / "log.jsonl").read_text() == log_before
+    assert (run / "evaluation.json").is_file() and (reproduction / "report.md").is_file()
+
+
+def test_bad_arguments_are_named(nao_data, tmp_path, capsys):
+    base = ["reproduce", "--data", str(nao_data), "--out", str(tmp_path)]
+    assert cli.main([*base, "--folds", "0,6"]) == 2
+    assert "--folds takes folds 1..5" in capsys.readouterr().err
+    assert cli.main([*base, "--preset", "huge"]) == 2
+    assert "unknown preset 'huge'" in capsys.readouterr().err
