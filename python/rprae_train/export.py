@@ -59,13 +59,29 @@ class _DescriptionEncoder(nn.Module):
 
 
 class _ActionDecoder(nn.Module):
+    """`ActionRAE.decode` with sigmoid stop probabilities, written for a small graph: per step one
+    matrix product for both LSTM inputs, and the rows and stops concatenated flat, reshaped once
+    (the parity test holds it to the model)."""
+
     def __init__(self, m: RPRAE) -> None:
         super().__init__()
         self.m = m
+        cell = m.action.decoder
+        self.register_buffer("weight", torch.cat([cell.weight_ih, cell.weight_hh], dim=1).T.detach().clone())  # (F + U, 4U)
+        self.register_buffer("bias", (cell.bias_ih + cell.bias_hh).detach().clone())
 
     def forward(self, z: torch.Tensor, start: torch.Tensor, image: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        joints, stops = self.m.action.decode(z, start, image, self.m.cfg.max_steps)
-        return joints, torch.sigmoid(stops)
+        action, steps, units = self.m.action, self.m.cfg.max_steps, self.m.cfg.units
+        h, c = action.init_state(z)
+        prev, rows, stops = start, [start], [torch.zeros_like(start[:, :1])]
+        for _ in range(1, steps):
+            i, f, g, o = torch.addmm(self.bias, torch.cat([prev, image, h], dim=1), self.weight).split(units, dim=1)
+            c = torch.sigmoid(f) * c + torch.sigmoid(i) * torch.tanh(g)
+            h = torch.sigmoid(o) * torch.tanh(c)
+            prev = torch.tanh(action.out(h))
+            rows.append(prev)
+            stops.append(action.stop(h))
+        return torch.cat(rows, dim=1).reshape(-1, steps, start.shape[1]), torch.sigmoid(torch.cat(stops, dim=1))
 
 
 class _ActionEncoder(nn.Module):

@@ -93,7 +93,10 @@ def run_all(runs: list[RunSpec], settings: Settings, jobs: int, *, progress: boo
 
     per_run = config.PRESETS[settings.preset].train.iterations
     results: dict[str, dict[str, Any]] = {}
-    bar = tqdm(total=per_run * len(runs), desc="reproduce", unit="it", disable=not progress, dynamic_ncols=True)
+    def reached() -> int:
+        return sum(min(_iterations(settings.folder(s) / "log.jsonl"), per_run) for s in runs)
+
+    bar = tqdm(total=per_run * len(runs), initial=reached(), desc="reproduce", unit="it", disable=not progress, dynamic_ncols=True)
     # spawn, not fork: torch's thread pools do not survive a fork.
     with ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
         futures: dict[Future[dict[str, Any]], RunSpec] = {pool.submit(execute, spec, settings): spec for spec in runs}
@@ -108,7 +111,7 @@ def run_all(runs: list[RunSpec], settings: Settings, jobs: int, *, progress: boo
                     except Exception as e:
                         raise RuntimeError(f"run {spec.name} failed ({settings.folder(spec)}): {e}") from e
                 running = [futures[f].fold for f in pending]
-                bar.n = sum(min(_iterations(settings.folder(s) / "log.jsonl"), per_run) for s in runs)
+                bar.update(reached() - bar.n)
                 bar.set_postfix_str(f"{len(results)}/{len(runs)} runs done" + (f", folds {sorted(set(running))} left" if running else ""))
                 bar.refresh()
         except BaseException:
