@@ -31,7 +31,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         meta = checkpoint.read(args.checkpoint)
-        emb = embeddings.load(args.embeddings or meta["embeddings"]["name"].split(" (")[0])
+        emb = embeddings.load(args.embeddings) if args.embeddings else embeddings.load_recorded(meta["embeddings"]["name"])
         sequences = data.load(args.data)
         manifest = export.export_bundle(Path(args.checkpoint), emb, sequences, Path(args.out), n_frequent=args.words)
         if not args.no_evaluation:

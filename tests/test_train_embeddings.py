@@ -139,3 +139,11 @@ class TestSentenceEncoder:
             embeddings.load("minilm-l6-v2-pcaX")
         with pytest.raises(ValueError, match=r"PCA dimension must be in 1..90 for a 90 x 384 table, got 500"):
             embeddings.sentence_encoder(words=50, dim=500, cache=tmp_path)
+
+    def test_a_recorded_name_loads_the_same_embeddings_again(self, tmp_path, monkeypatch):
+        monkeypatch.setenv(embeddings.CACHE_ENV, str(tmp_path))
+        small = embeddings.load("minilm-l6-v2-pca8", words=50)
+        assert embeddings.load_recorded(small.record().name).record() == small.record()
+        assert embeddings.load_recorded("glove-6b-50d").record().dim == 50
+        with pytest.raises(ValueError, match="a user's file: give its path"):
+            embeddings.load_recorded("vectors.bin (word2vec-binary)")

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import re
 import warnings
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
@@ -118,6 +119,17 @@ def load(
             raise ValueError(f"{name!r}: write the reduced dimension as {SENTENCE_ENCODER}-pca<D>, e.g. {SENTENCE_ENCODER}-pca50")
         return sentence_encoder(words=words, dim=int(suffix) if suffix else None)
     return from_file(Path(spec), format=format, limit=limit)
+
+
+def load_recorded(name: str) -> Embeddings:
+    """The embeddings an `EmbeddingsRecord.name` names, loaded again: the built-in ones by name.
+    A user's file is recorded by its file name only; pass its path to `load` instead."""
+    m = re.fullmatch(rf"{SENTENCE_ENCODER} \((\d+) words(?:, pca (\d+))?\)", name)
+    if m:
+        return load(SENTENCE_ENCODER + (f"-pca{m[2]}" if m[2] else ""), words=int(m[1]))
+    if name == DEFAULT:
+        return glove_6b_50d()
+    raise ValueError(f"embeddings {name!r} are a user's file: give its path (--embeddings PATH)")
 
 
 def glove_6b_50d() -> Embeddings:

@@ -1,0 +1,80 @@
+"""rprae_rt.act / rprae_rt.describe on the default bundle shipped inside the package."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import rprae_rt
+from rprae_rt import bundle as bundle_files
+from rprae_rt import default
+
+
+def test_the_default_bundle_ships_checked_and_small():
+    b = bundle_files.read(rprae_rt.DEFAULT_BUNDLE)  # every sha256 checked
+    assert sum(f.stat().st_size for f in b.path.iterdir()) <= 10 * 1024 * 1024
+    training = b.manifest["training"]
+    assert (training["fold"], training["actions"], training["preset"], training["model"]) == (0, "all", "cpu", "rprae")
+    assert sorted(b.manifest["trained_words"]) == sorted(w for w in b.manifest["groups"])  # every word trained on
+
+
+def test_the_manifest_carries_the_bundles_own_evaluation():
+    evaluation = bundle_files.read(rprae_rt.DEFAULT_BUNDLE).manifest["evaluation"]
+    assert evaluation["fold"] == 0 and evaluation["actions_trained_on"] == "all"
+    for split in ("train", "test"):
+        row = evaluation["summary"][split]
+        assert 0.0 <= row["experiment1"] <= 1.0 and row["dtw"]["0"] > 0
+        assert row["speed"]["3"] is None  # no word was held out, so no case has unseen words
+
+
+def test_act_works_right_after_install():
+    a = rprae_rt.act("push red fast")
+    assert a.words == ("push", "red", "fast") and a.joints.shape == (a.steps, 10) and a.joints.dtype == np.float32
+    assert rprae_rt.act("push red fast").joints.tobytes() == a.joints.tobytes()  # the loaded model is reused
+    assert default.model() is default.model(rprae_rt.DEFAULT_BUNDLE)
+
+
+def test_a_command_with_words_never_paired_with_actions_is_grounded():
+    a = rprae_rt.act("thrust cardinal swiftly", scene=("red", "green"))
+    trained = set(default.model().bundle.manifest["trained_words"])
+    assert [g.word for g in a.grounding] == ["thrust", "cardinal", "swiftly"] and all(g.nearest in trained for g in a.grounding)
+    unknown = rprae_rt.act("shove crimson hastily", scene=("red", "green"))  # outside Table I, in the embeddings table
+    assert all(g.nearest in trained and -1.0 <= g.similarity <= 1.0 for g in unknown.grounding)
+
+
+def test_describe_round_trip_on_the_default_model():
+    text = rprae_rt.describe(rprae_rt.act("pull yellow slowly").joints)
+    assert all(w in default.model().bundle.manifest["tokens"] for w in text.split())
+
+
+def test_bundle_argument_takes_a_path_or_a_model(tiny_bundle):
+    path = tiny_bundle[1]
+    by_path = rprae_rt.act("push red fast", bundle=path)
+    by_model = rprae_rt.act("push red fast", bundle=rprae_rt.load(path))
+    np.testing.assert_array_equal(by_path.joints, by_model.joints)
+    with pytest.raises(FileNotFoundError, match="no bundle at"):
+        rprae_rt.act("push red fast", bundle=path.parent / "nowhere")
+
+
+def test_default_act_and_describe_need_no_torch():
+    code = (
+        "import sys; sys.modules['torch'] = None\n"
+        "import rprae_rt, json\n"
+        "a = rprae_rt.act('push red fast')\n"
+        "print(json.dumps([a.steps, rprae_rt.describe(a.joints)]))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    steps, text = json.loads(out.stdout)
+    assert steps >= 2 and len(text.split()) >= 1
+
+
+def test_cli_act_uses_the_default_model():
+    out = subprocess.run([sys.executable, "-m", "rprae_rt.cli", "act", "push red fast", "--json"], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    result = json.loads(out.stdout)
+    assert result["words"] == ["push", "red", "fast"] and len(result["joints"]) == result["steps"]
