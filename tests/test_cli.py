@@ -52,3 +52,11 @@ def test_act_errors_are_one_line(tmp_path):
     assert res.returncode == 2 and "manifest.json is missing" in res.stderr and "Traceback" not in res.stderr
     res = rprae("act", "push red fast", "--bundle", str(tmp_path), "--scene", "red")
     assert res.returncode == 2 and "a scene is LEFT,RIGHT cube colors" in res.stderr
+
+
+def test_describe_names_a_missing_or_unreadable_file(tmp_path):
+    res = rprae("describe", str(tmp_path / "none.txt"))
+    assert res.returncode == 2 and "no trajectory file" in res.stderr
+    (tmp_path / "bad.txt").write_text("1 2\n3\n")
+    res = rprae("describe", str(tmp_path / "bad.txt"))
+    assert res.returncode == 2 and "not a T x 10 trajectory" in res.stderr

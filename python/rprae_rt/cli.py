@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from collections.abc import Callable
@@ -86,11 +87,11 @@ def _plot(joints: np.ndarray, title: str, path: str) -> None:
 def _describe(args: argparse.Namespace) -> int:
     from rprae_rt.default import describe
 
+    if not os.path.isfile(args.file):
+        raise FileNotFoundError(f"no trajectory file: {args.file}")
     try:
         joints = np.load(args.file) if args.file.endswith(".npy") else np.loadtxt(args.file, ndmin=2)
     except (OSError, ValueError) as e:
-        if isinstance(e, FileNotFoundError):
-            raise
         raise ValueError(f"{args.file}: not a T x 10 trajectory (text matrix or .npy): {e}") from None
     print(describe(joints, scene=args.scene, bundle=args.bundle))
     return 0
@@ -104,7 +105,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--local", choices=["euclidean", "sqeuclidean"], default="euclidean")
     p.add_argument("--dtype", choices=["float64", "float32"], default="float64")
     p.set_defaults(run=_dtw)
-    p = sub.add_parser("act", help="turn a command into a joint trajectory with an exported bundle")
+    p = sub.add_parser("act", help="turn a command into a joint trajectory (the default model, or --bundle)")
     p.add_argument("text", help='e.g. "push red fast"')
     p.add_argument("--bundle", help="an exported bundle folder (python export/to_onnx.py); default: the model shipped with rprae")
     p.add_argument("--scene", type=_scene, default=("red", "yellow"), help="LEFT,RIGHT cube colors (default red,yellow)")

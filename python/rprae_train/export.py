@@ -63,11 +63,14 @@ class _ActionDecoder(nn.Module):
     matrix product for both LSTM inputs, and the rows and stops concatenated flat, reshaped once
     (the parity test holds it to the model)."""
 
+    weight: torch.Tensor  # (F + U, 4U): the LSTM cell's input and hidden weights, stacked
+    bias: torch.Tensor  # (4U,)
+
     def __init__(self, m: RPRAE) -> None:
         super().__init__()
         self.m = m
         cell = m.action.decoder
-        self.register_buffer("weight", torch.cat([cell.weight_ih, cell.weight_hh], dim=1).T.detach().clone())  # (F + U, 4U)
+        self.register_buffer("weight", torch.cat([cell.weight_ih, cell.weight_hh], dim=1).T.detach().clone())
         self.register_buffer("bias", (cell.bias_ih + cell.bias_hh).detach().clone())
 
     def forward(self, z: torch.Tensor, start: torch.Tensor, image: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
@@ -75,7 +78,7 @@ class _ActionDecoder(nn.Module):
         h, c = action.init_state(z)
         prev, rows, stops = start, [start], [torch.zeros_like(start[:, :1])]
         for _ in range(1, steps):
-            i, f, g, o = torch.addmm(self.bias, torch.cat([prev, image, h], dim=1), self.weight).split(units, dim=1)
+            i, f, g, o = torch.split(torch.addmm(self.bias, torch.cat([prev, image, h], dim=1), self.weight), units, dim=1)
             c = torch.sigmoid(f) * c + torch.sigmoid(i) * torch.tanh(g)
             h = torch.sigmoid(o) * torch.tanh(c)
             prev = torch.tanh(action.out(h))
