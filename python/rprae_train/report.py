@@ -173,7 +173,12 @@ def _table3(ctx: Context) -> str:
 
 
 def _by_unseen(ctx: Context, title: str, key: str, fmt: Callable[[Seq[float]], str]) -> str:
-    out = [f"## {title}"]
+    return f"## {title}\n\n" + _by_unseen_tables(ctx, key, fmt)
+
+
+def _by_unseen_tables(ctx: Context, key: str, fmt: Callable[[Seq[float]], str]) -> str:
+    """One table per action split of `key` (dtw, speed or proxy) by number of unseen words."""
+    out = []
     for split, words in (("train", "training actions"), ("test", "test actions")):
         rows = [
             [_name(label, e), *(fmt(_values(ctx, label, e, lambda r, n=n: r["summary"][split][key][n])) for n in N_UNSEEN)]  # type: ignore[misc]
@@ -185,12 +190,11 @@ def _by_unseen(ctx: Context, title: str, key: str, fmt: Callable[[Seq[float]], s
 
 def _table6(ctx: Context) -> str:
     rows = [[_name(label, e), *(_percent(_values(ctx, label, e, lambda r, p=p: r["test_by_parts_of_speech"][p])) for p in PARTS)] for label, e in _groups(ctx)]  # type: ignore[misc]
-    by_n = _by_unseen(ctx, "", "proxy", _percent).split("\n\n", 1)[1]
     return (
         "## Table VI: task achievement, the proxy (Metric 3)\n\nTest actions, by which parts of speech were unseen:\n\n"
         + _table(["model", *PARTS], rows)
         + "\n\n"
-        + by_n
+        + _by_unseen_tables(ctx, "proxy", _percent)
     )
 
 
