@@ -110,8 +110,14 @@ def trajectories(settings: Settings, rprae: RunSpec, prae: RunSpec, path: Path) 
     return _save(fig, path)
 
 
+def unit_rows(table: np.ndarray) -> np.ndarray:
+    """(N, E) -> the same rows scaled to length 1, so that products of rows are cosines."""
+    out: np.ndarray = table / np.linalg.norm(table, axis=1, keepdims=True)
+    return out
+
+
 def _cosine(table: np.ndarray) -> np.ndarray:
-    unit = table / np.linalg.norm(table, axis=1, keepdims=True)
+    unit = unit_rows(table)
     out: np.ndarray = unit @ unit.T
     return out
 

@@ -242,6 +242,7 @@ def _per_word(ctx: Context) -> str:
 def _grounding(ctx: Context) -> str:
     """Each held-out word's nearest trained word (cosine) before and after rPRAE's retrofitting, from its fold's checkpoint."""
     from rprae_train import checkpoint
+    from rprae_train.figures import unit_rows
     from rprae_train.synonyms import TOKENS, WORDS, group_of, word_set
 
     rows = []
@@ -251,7 +252,7 @@ def _grounding(ctx: Context) -> str:
         model, _ = checkpoint.load_model(ctx.settings.folder(r) / "checkpoint.pt")
         held = word_set(r.fold)
         trained = [TOKENS.index(w) for w in WORDS if w not in held]
-        tables = [_unit(model.token_vectors.numpy()), _unit(model.token_table().detach().numpy())]
+        tables = [unit_rows(model.token_vectors.numpy()), unit_rows(model.token_table().detach().numpy())]
         for w in sorted(held):
             cells = []
             for t in tables:
@@ -267,11 +268,6 @@ def _grounding(ctx: Context) -> str:
         f"Right group: {right[0]} of {len(rows)} pre-trained, {right[1]} of {len(rows)} retrofitted.\n\n"
         + _table(["word", "group", "embeddings", "fold", "nearest pre-trained", "nearest retrofitted"], rows)
     )
-
-
-def _unit(table: np.ndarray) -> np.ndarray:
-    out: np.ndarray = table / np.linalg.norm(table, axis=1, keepdims=True)
-    return out
 
 
 def _targets(ctx: Context) -> str:
