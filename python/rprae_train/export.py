@@ -50,41 +50,70 @@ class _Retrofit(nn.Module):
 
 
 class _DescriptionEncoder(nn.Module):
+    """`DescriptionRAE.encode` as one bidirectional LSTM node: every description has the same
+    length, so the backward LSTM over each reversed sequence is the LSTM's reverse direction."""
+
     def __init__(self, m: RPRAE) -> None:
         super().__init__()
-        self.m = m
+        enc = m.description.encoder
+        self.lstm = nn.LSTM(enc.forward_lstm.input_size, enc.forward_lstm.hidden_size, batch_first=True, bidirectional=True)
+        with torch.no_grad():
+            for name, value in enc.forward_lstm.named_parameters():
+                getattr(self.lstm, name).copy_(value)
+                getattr(self.lstm, f"{name}_reverse").copy_(getattr(enc.backward_lstm, name))
+        self.to_z = enc.to_z
 
     def forward(self, words: torch.Tensor) -> torch.Tensor:
-        return self.m.description.encode(words)
+        h = self.lstm(words)[1][0]  # (2, B, U): final forward and backward states
+        z: torch.Tensor = self.to_z(torch.cat([h[0], h[1]], dim=1))
+        return z
 
 
 class _ActionDecoder(nn.Module):
-    """`ActionRAE.decode` with sigmoid stop probabilities, written for a small graph: per step one
-    matrix product for both LSTM inputs, and the rows and stops concatenated flat, reshaped once
-    (the parity test holds it to the model)."""
+    """`ActionRAE.decode` with sigmoid stop probabilities, written for few graph nodes per step (onnxruntime's
+    cost is per node): sigmoid(x) = (1 + tanh(x / 2)) / 2, so the gates take one tanh of half-scaled
+    weights and one affine map, and joints and stop come from one matrix product and one tanh. Each
+    step's row (joints, tanh of half the stop logit) is fed back whole; its stop column has zero
+    input weight. The parity test holds it to the model."""
 
-    weight: torch.Tensor  # (F + U, 4U): the LSTM cell's input and hidden weights, stacked
+    weight: torch.Tensor  # (J + 1 + I + U, 4U): the cell's weights for (row, image, h), gates i, f, o halved
     bias: torch.Tensor  # (4U,)
+    scale: torch.Tensor  # (4U,): 0.5 for i, f, o; 1 for g
+    shift: torch.Tensor  # (4U,): 0.5 for i, f, o; 0 for g
+    head_weight: torch.Tensor  # (U, J + 1): joints and half the stop logit
+    head_bias: torch.Tensor  # (J + 1,)
 
     def __init__(self, m: RPRAE) -> None:
         super().__init__()
         self.m = m
-        cell = m.action.decoder
-        self.register_buffer("weight", torch.cat([cell.weight_ih, cell.weight_hh], dim=1).T.detach().clone())
-        self.register_buffer("bias", (cell.bias_ih + cell.bias_hh).detach().clone())
+        a, units, joints = m.action, m.cfg.units, m.cfg.n_joints
+        cell = a.decoder
+        sigmoid = torch.ones(4 * units, dtype=torch.bool)
+        sigmoid[2 * units : 3 * units] = False  # torch's gate order is i, f, g, o
+        half = torch.where(sigmoid, 0.5, 1.0)
+        w = cell.weight_ih
+        w = torch.cat([w[:, :joints], torch.zeros(4 * units, 1), w[:, joints:], cell.weight_hh], dim=1) * half[:, None]
+        self.register_buffer("weight", w.T.detach().clone())
+        self.register_buffer("bias", ((cell.bias_ih + cell.bias_hh) * half).detach().clone())
+        self.register_buffer("scale", half.clone())
+        self.register_buffer("shift", torch.where(sigmoid, 0.5, 0.0))
+        self.register_buffer("head_weight", torch.cat([a.out.weight, 0.5 * a.stop.weight]).T.detach().clone())
+        self.register_buffer("head_bias", torch.cat([a.out.bias, 0.5 * a.stop.bias]).detach().clone())
 
     def forward(self, z: torch.Tensor, start: torch.Tensor, image: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        action, steps, units = self.m.action, self.m.cfg.max_steps, self.m.cfg.units
-        h, c = action.init_state(z)
-        prev, rows, stops = start, [start], [torch.zeros_like(start[:, :1])]
+        steps, units, joints = self.m.cfg.max_steps, self.m.cfg.units, self.m.cfg.n_joints
+        h, c = self.m.action.init_state(z)
+        row = torch.cat([start, torch.zeros_like(start[:, :1])], dim=1)  # stop probability 0.5, unused
+        rows = [row]
         for _ in range(1, steps):
-            i, f, g, o = torch.split(torch.addmm(self.bias, torch.cat([prev, image, h], dim=1), self.weight), units, dim=1)
-            c = torch.sigmoid(f) * c + torch.sigmoid(i) * torch.tanh(g)
-            h = torch.sigmoid(o) * torch.tanh(c)
-            prev = torch.tanh(action.out(h))
-            rows.append(prev)
-            stops.append(action.stop(h))
-        return torch.cat(rows, dim=1).reshape(-1, steps, start.shape[1]), torch.sigmoid(torch.cat(stops, dim=1))
+            gates = torch.addmm(self.bias, torch.cat([row, image, h], dim=1), self.weight).tanh() * self.scale + self.shift
+            i, f, g, o = torch.split(gates, units, dim=1)
+            c = f * c + i * g
+            h = o * c.tanh()
+            row = torch.addmm(self.head_bias, h, self.head_weight).tanh()
+            rows.append(row)
+        out = torch.cat(rows, dim=1).reshape(-1, steps, joints + 1)
+        return out[:, :, :joints], out[:, :, joints] * 0.5 + 0.5
 
 
 class _ActionEncoder(nn.Module):
