@@ -117,7 +117,7 @@ def _header(ctx: Context) -> str:
     emb_lines = "\n".join(f"- `{k}`: {v['name']}, {v['dim']} dimensions, sha256 of the 41 tokens' vectors `{v['sha256'][:16]}…`" for k, v in records.items())
     return f"""# rPRAE reproduction on the real NAO data
 
-Written by `rprae reproduce --data {s.data} --out {s.out} --preset {s.preset} --folds {",".join(map(str, folds))} --jobs {ctx.jobs}`
+Written by `{_command(ctx)}`
 on {time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}, Python {platform.python_version()}, {platform.machine()}, {_cpus()} CPUs.
 
 - Preset `{s.preset}`: model {preset.model.to_dict()}; training {preset.train.to_dict()} (PRAE: the same without the retrofit layer; the ablation: schedule `joint`).
@@ -126,6 +126,18 @@ on {time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}, Python {platform.python
 - Embeddings:
 {emb_lines}
 - Every cell is the mean ± sample standard deviation over the folds (one run per fold)."""
+
+
+def _command(ctx: Context) -> str:
+    """The `rprae reproduce` invocation that plans these runs."""
+    s = ctx.settings
+    folds = ",".join(str(k) for k in sorted({r.fold for r in ctx.runs}))
+    embeddings = ",".join(dict.fromkeys(r.embeddings for r in ctx.runs if r.schedule == "alternate"))
+    ablation = next((r.embeddings for r in ctx.runs if r.schedule == "joint"), "none")
+    return (
+        f"rprae reproduce --data {s.data} --out {s.out} --preset {s.preset} --folds {folds} "
+        f"--embeddings {embeddings} --ablation {ablation} --seed {s.seed} --jobs {ctx.jobs}"
+    )
 
 
 def _cpus() -> int:
