@@ -63,10 +63,10 @@ def test_report_has_every_table_figure_and_run(reproduction):
     assert "nan" not in report.lower()
 
 
-def test_report_names_the_exact_command(reproduction, nao_data):
+def test_report_names_the_exact_command(reproduction):
     report = (reproduction / "report.md").read_text()
     command = report.split("Written by `", 1)[1].split("`", 1)[0]
-    assert f"--preset tiny --folds 4 --embeddings glove-6b-50d --ablation glove-6b-50d --seed 0 --jobs 2" in command
+    assert "--preset tiny --folds 4 --embeddings glove-6b-50d --ablation glove-6b-50d --seed 0 --jobs 2" in command
     assert command.startswith("rprae reproduce --data ") and f"--out {reproduction} " in command
 
 
