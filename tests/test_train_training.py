@@ -106,7 +106,7 @@ def finish(p: subprocess.Popen[str], timeout: float = 300) -> tuple[int, str]:
 
 def test_resume_after_sigkill_gives_the_weights_of_an_uninterrupted_run(small_embeddings, fake_data, tmp_path):
     _, emb_path = small_embeddings
-    common = ["--data", str(fake_data), "--fold", "3", "--preset", "tiny", "--embeddings", str(emb_path), "--iterations", "400", "--checkpoint-every", "25", "--seed", "5"]
+    common = ["--data", str(fake_data), "--fold", "3", "--preset", "tiny", "--embeddings", str(emb_path), "--iterations", "400", "--checkpoint-every", "25", "--seed", "5", "--retrofit-noise", "0.5"]
     full = rprae_train(*common, "--out", str(tmp_path / "full"))
     killed = rprae_train(*common, "--out", str(tmp_path / "killed"))
     log = tmp_path / "killed" / "log.jsonl"

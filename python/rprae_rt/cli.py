@@ -161,6 +161,7 @@ def _add_train(sub: Any) -> None:
     p.add_argument("--schedule", choices=["alternate", "joint"], help="alternate: Algorithm 1 (default); joint: the ablation")
     p.add_argument("--threads", type=int, help="torch threads (default 1)")
     p.add_argument("--checkpoint-every", type=int, help="iterations between checkpoints")
+    p.add_argument("--retrofit-noise", type=float, help="noise on the retrofit layer's input while training (rprae_train.noise; default the preset's)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=_training("train"))
     p = sub.add_parser("evaluate", help="Experiments 1 and 2 of the paper for a checkpoint, on its fold")

@@ -51,8 +51,15 @@ class TrainConfig:
     n_ini: int = 1  # Algorithm 1: autoencoders only for the first n_ini iterations
     n_ch: int = 100  # then switch between retrofit and autoencoders every n_ch iterations
     schedule: Schedule = "alternate"
+    # Noise on the retrofit layer's input, a fraction of each word's distance to the nearest other
+    # group (rprae_train.noise); 0 is the paper.
+    retrofit_noise: float = 0.0
     checkpoint_every: int = 500
     threads: int = 1  # torch threads; folds run as parallel processes instead
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.retrofit_noise < float("inf"):
+            raise ValueError(f"retrofit_noise must be a finite number >= 0, got {self.retrofit_noise!r}")
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)

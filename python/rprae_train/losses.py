@@ -37,16 +37,16 @@ def binding(z_act: torch.Tensor, z_dsc: torch.Tensor, same: torch.Tensor, margin
     return by_description + by_action + paired.mean()
 
 
-def compute(model: RPRAE, batch: Batch, *, action: bool = True) -> dict[str, torch.Tensor]:
+def compute(model: RPRAE, batch: Batch, *, action: bool = True, noise: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
     """The losses of one batch; 'total' is their sum. Profiler labels name the parts.
 
     With ``action=False`` (an iteration that updates only the retrofit layer)
     the action branch is not decoded and z_act is a constant: neither the
     joint nor the stop loss reaches the retrofit layer, so its gradient is the
-    same, and an iteration costs about half.
+    same, and an iteration costs about half. `noise` goes to `RPRAE.token_table`.
     """
     with record_function("description forward"):
-        table = model.token_table()
+        table = model.token_table(noise)
         z_dsc = model.encode_description(batch.words, table)
         targets = torch.cat([batch.words, torch.full_like(batch.words[:, :1], BOS_EOS_ID)], dim=1)
         logits = model.description.decode(z_dsc, table, targets=targets)

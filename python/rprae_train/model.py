@@ -164,9 +164,10 @@ class RPRAE(nn.Module):
         out: torch.Tensor = self.retrofit(vectors)
         return out
 
-    def token_table(self) -> torch.Tensor:
-        """(41, E) embeddings of the tokens as the description RAE sees them."""
-        return self.embed(self.token_vectors)
+    def token_table(self, noise: torch.Tensor | None = None) -> torch.Tensor:
+        """(41, E) embeddings of the tokens as the description RAE sees them; `noise` (41, E) is
+        added to the pre-trained vectors first (training only, rprae_train.noise)."""
+        return self.embed(self.token_vectors if noise is None else self.token_vectors + noise)
 
     def encode_description(self, words: torch.Tensor, table: torch.Tensor | None = None) -> torch.Tensor:
         """words (B, 3) token ids -> z_dsc (B, Z)."""

@@ -27,6 +27,7 @@ from rprae_train.data import Sequence
 from rprae_train.embeddings import Embeddings
 from rprae_train.folds import Actions, Fold
 from rprae_train.model import RPRAE
+from rprae_train.noise import RetrofitNoise
 from rprae_train.synonyms import TOKENS
 
 
@@ -94,10 +95,19 @@ class Trainer:
         self.opt_ae = torch.optim.Adam(self.model.autoencoder_parameters(), lr=self.cfg.lr)
         self.opt_rf = torch.optim.Adam(self.model.retrofit.parameters(), lr=self.cfg.lr) if self.model.retrofit else None
         self.rng = np.random.default_rng(run.seed)
+        use_noise = self.cfg.retrofit_noise > 0 and self.model.retrofit is not None
+        self.noise = RetrofitNoise.fit(vectors, Fold(run.fold), self.cfg.retrofit_noise) if use_noise else None
         self.iteration = 0
 
     def sample(self) -> np.ndarray:
         return self.rng.integers(0, len(self.data), size=self.cfg.batch)
+
+    def noise_sample(self) -> torch.Tensor | None:
+        """This iteration's noise on the retrofit layer's input, drawn from (seed, iteration) so that a
+        resumed run draws the same."""
+        if self.noise is None:
+            return None
+        return self.noise.sample(torch.Generator().manual_seed(self.run.seed * 1_000_003 + self.iteration))
 
     def step(self) -> dict[str, float]:
         """One iteration of Algorithm 1; returns its losses."""
@@ -105,7 +115,7 @@ class Trainer:
         self.model.train()
         with record_function("batch"):
             batch = self.data.batch(self.sample())
-        out = losses.compute(self.model, batch, action=ae)
+        out = losses.compute(self.model, batch, action=ae, noise=self.noise_sample())
         self.opt_ae.zero_grad(set_to_none=True)
         if self.opt_rf is not None:
             self.opt_rf.zero_grad(set_to_none=True)

@@ -1,0 +1,58 @@
+"""Noise on the retrofit layer's input while training (TrainConfig.retrofit_noise; 0, the paper, turns it off).
+
+The retrofit layer learns from the 32 trained words only, and an unseen word
+lands wherever the layer happens to send it: in our reproduction, fold 4's
+"tardily" and "rapidly" were read as the other speed although their
+pre-trained neighbours had the right one. Gaussian noise on each trained
+word's vector makes the layer map a neighbourhood of the word, not a point.
+Isotropic noise also blurred the close colour vectors of the MiniLM table
+until the description autoencoder lost the colours, so the noise is kept off
+the directions that separate the trained groups (the differences of their
+mean vectors within each part of speech). Its scale per word is a fraction of
+the distance to the nearest trained word of another group of its part of
+speech; held-out words and BOS/EOS get none.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+
+from rprae_train.folds import Fold
+from rprae_train.synonyms import BOS_EOS, PARTS_OF_SPEECH, TOKENS, group_of
+
+_PART_OF_SPEECH = {g: p for p, groups in PARTS_OF_SPEECH.items() for g in groups}
+
+
+@dataclass(frozen=True)
+class RetrofitNoise:
+    scale: torch.Tensor  # (41, 1): each token's std per dimension
+    projector: torch.Tensor  # (E, E): onto the directions that do not separate trained groups
+
+    @classmethod
+    def fit(cls, vectors: torch.Tensor, fold: Fold, fraction: float) -> RetrofitNoise:
+        """`vectors` (41, E) the tokens' pre-trained vectors; only the fold's trained words shape the noise."""
+        v = vectors.double()
+        trained = [i for i, t in enumerate(TOKENS) if t != BOS_EOS and t not in fold.unseen]
+        scale = torch.zeros(len(TOKENS), 1, dtype=torch.float64)
+        for i in trained:
+            others = [j for j in trained if _rival(TOKENS[i], TOKENS[j])]
+            scale[i] = fraction * torch.cdist(v[i : i + 1], v[others]).min() / v.shape[1] ** 0.5
+        separating = []
+        for groups in PARTS_OF_SPEECH.values():
+            means = [v[[i for i in trained if group_of(TOKENS[i]) == g]].mean(dim=0) for g in groups]
+            separating += [m - means[0] for m in means[1:]]
+        q = torch.linalg.qr(torch.stack(separating).T)[0]
+        projector = torch.eye(v.shape[1], dtype=torch.float64) - q @ q.T
+        return cls(scale.float(), projector.float())
+
+    def sample(self, generator: torch.Generator) -> torch.Tensor:
+        """(41, E) noise to add to the pre-trained vectors for one iteration."""
+        return (torch.randn(self.scale.shape[0], self.projector.shape[0], generator=generator) * self.scale) @ self.projector
+
+
+def _rival(word: str, other: str) -> bool:
+    """Another group of the same part of speech."""
+    g, h = group_of(word), group_of(other)
+    return g != h and _PART_OF_SPEECH[g] == _PART_OF_SPEECH[h]
