@@ -84,6 +84,20 @@ def test_checkpoint_rebuilds_the_exact_model(small_embeddings, fake_data, tmp_pa
     torch.testing.assert_close(model.encode_description(words), t.model.encode_description(words), rtol=0, atol=0)
 
 
+def test_a_checkpoint_from_before_a_config_field_existed_resumes_with_its_default(small_embeddings, fake_data, tmp_path):
+    emb, _ = small_embeddings
+    t = trainer(emb, fake_data)
+    t.step()
+    state = t.state()
+    del state["train_config"]["retrofit_noise"]
+    again = trainer(emb, fake_data)
+    again.restore(state)
+    assert again.iteration == 1
+    state["train_config"]["lr"] = 0.5
+    with pytest.raises(ValueError, match="cannot resume: the checkpoint's train_config"):
+        trainer(emb, fake_data).restore(state)
+
+
 def test_bad_checkpoints_are_refused(tmp_path):
     with pytest.raises(FileNotFoundError, match="checkpoint not found"):
         checkpoint.read(tmp_path / "none.pt")

@@ -22,7 +22,7 @@ import torch
 from torch.profiler import record_function
 
 from rprae_train import checkpoint, losses
-from rprae_train.config import Preset, TrainConfig
+from rprae_train.config import ModelConfig, Preset, TrainConfig
 from rprae_train.data import Sequence
 from rprae_train.embeddings import Embeddings
 from rprae_train.folds import Actions, Fold
@@ -149,6 +149,8 @@ class Trainer:
 
     def restore(self, state: dict[str, Any]) -> None:
         mine = self.state()
+        # Read through the dataclasses, so that a checkpoint written before a config field existed gets its default.
+        state = {**state, "model_config": ModelConfig.from_dict(state["model_config"]).to_dict(), "train_config": TrainConfig.from_dict(state["train_config"]).to_dict()}
         for key in ("model", "preset", "fold", "actions", "seed", "model_config", "train_config", "embeddings"):
             if state[key] != mine[key]:
                 raise ValueError(f"cannot resume: the checkpoint's {key} is {state[key]!r}, this run's is {mine[key]!r}")
