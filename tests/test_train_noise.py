@@ -59,3 +59,26 @@ def test_training_draws_the_same_noise_for_a_seed_and_iteration_and_none_when_of
 def test_negative_noise_is_refused():
     with pytest.raises(ValueError, match="retrofit_noise must be a finite number >= 0, got -1"):
         config.TrainConfig(retrofit_noise=-1.0)
+
+
+def test_only_the_named_parts_of_speech_get_noise():
+    noise = RetrofitNoise.fit(VECTORS, Fold(4), 0.5, parts=("adverb",)).sample(torch.Generator().manual_seed(1))
+    for t in TOKENS:
+        loud = t != BOS_EOS and t not in word_set(4) and t in GROUPS["slowly"] + GROUPS["fast"]
+        assert (noise[index(t)].abs().max() > 0) == loud, t
+
+
+def test_unknown_parts_of_speech_are_refused_and_a_checkpoints_list_reads_back():
+    with pytest.raises(ValueError, match="retrofit_noise_on must name parts of speech among verb, adjective, adverb, got \\('adverbs',\\)"):
+        config.TrainConfig(retrofit_noise_on=("adverbs",))
+    with pytest.raises(ValueError, match="retrofit_noise_on"):
+        config.TrainConfig(retrofit_noise_on=())
+    cfg = config.TrainConfig(retrofit_noise=1.0, retrofit_noise_on=("adverb",))
+    assert config.TrainConfig.from_dict({**cfg.to_dict(), "retrofit_noise_on": ["adverb"]}) == cfg
+
+
+def test_the_noise_preset_trains_prae_exactly_as_cpu_does():
+    noisy = config.preset("cpu-noise", model="rprae").train
+    assert noisy.retrofit_noise > 0 and noisy.retrofit_noise_on == ("adverb",)
+    assert config.preset("cpu-noise", model="prae").train == config.preset("cpu", model="prae").train
+    assert config.preset("cpu-noise", model="prae").model == config.preset("cpu", model="prae").model

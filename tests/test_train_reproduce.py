@@ -96,3 +96,13 @@ def test_bad_arguments_are_named(nao_data, tmp_path, capsys):
     assert "--folds takes folds 1..5" in capsys.readouterr().err
     assert cli.main([*base, "--preset", "huge"]) == 2
     assert "unknown preset 'huge'" in capsys.readouterr().err
+
+
+def test_the_protocol_states_the_retrofit_noise_of_a_preset_that_has_it():
+    from rprae_train import report
+
+    def noise(preset: str) -> str:
+        return report._noise(report.Context(reproduce.Settings(Path("data"), Path("out"), preset=preset), [], {}, {}, 1, 0.0))
+
+    assert noise("cpu") == "" and noise("paper") == ""
+    assert "(parts of speech: adverb) before the retrofit layer" in noise("cpu-noise") and "about 0.5 x as long" in noise("cpu-noise")

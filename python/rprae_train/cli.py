@@ -11,6 +11,8 @@ def train_command(args: argparse.Namespace) -> int:
 
     emb = embeddings.load(args.embeddings, format=args.embeddings_format)
     overrides = {k: getattr(args, k) for k in ("iterations", "schedule", "threads", "checkpoint_every", "retrofit_noise") if getattr(args, k) is not None}
+    if args.retrofit_noise_on is not None:
+        overrides["retrofit_noise_on"] = tuple(p for p in args.retrofit_noise_on.split(",") if p)
     preset = config.preset(args.preset, model=args.model, embed_dim=emb.dim, **overrides)
     run = train.Run(args.model, preset, args.fold, args.seed, emb, "all" if args.all_actions else "train")
     ckpt = train.train(run, data.load(args.data), Path(args.out), resume=args.resume, progress=not args.quiet)

@@ -10,11 +10,15 @@ until the description autoencoder lost the colours, so the noise is kept off
 the directions that separate the trained groups (the differences of their
 mean vectors within each part of speech). Its scale per word is a fraction of
 the distance to the nearest trained word of another group of its part of
-speech; held-out words and BOS/EOS get none.
+speech; held-out words, BOS/EOS and the parts of speech not named get none.
+On every part of speech it still made the description autoencoder drop the
+colours on some folds; on adverbs alone (the `cpu-noise` preset) it did not,
+and raised speed success with unseen words (docs/reproduction/cpu-noise/).
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import torch
@@ -31,12 +35,16 @@ class RetrofitNoise:
     projector: torch.Tensor  # (E, E): onto the directions that do not separate trained groups
 
     @classmethod
-    def fit(cls, vectors: torch.Tensor, fold: Fold, fraction: float) -> RetrofitNoise:
-        """`vectors` (41, E) the tokens' pre-trained vectors; only the fold's trained words shape the noise."""
+    def fit(cls, vectors: torch.Tensor, fold: Fold, fraction: float, parts: Iterable[str] = PARTS_OF_SPEECH) -> RetrofitNoise:
+        """`vectors` (41, E) the tokens' pre-trained vectors; only the fold's trained words shape the noise,
+        and only words of `parts` (verb, adjective, adverb) get it."""
         v = vectors.double()
+        parts = set(parts)
         trained = [i for i, t in enumerate(TOKENS) if t != BOS_EOS and t not in fold.unseen]
         scale = torch.zeros(len(TOKENS), 1, dtype=torch.float64)
         for i in trained:
+            if _PART_OF_SPEECH[group_of(TOKENS[i])] not in parts:
+                continue
             others = [j for j in trained if _rival(TOKENS[i], TOKENS[j])]
             scale[i] = fraction * torch.cdist(v[i : i + 1], v[others]).min() / v.shape[1] ** 0.5
         separating = []

@@ -157,7 +157,21 @@ def _protocol(ctx: Context) -> str:
   - Metric 1: DTW between the generated trajectory (all 10 joints, initial posture included) and the paired recording (same pattern, same session): Euclidean local cost, symmetric1 steps, no window, D(n, m); no resampling, no cropping to the moving arm (`rprae_rt.dtw.distance`).
   - Metric 2: speed success: at most 30 generated steps for a fast action, more than 30 for a slow one (the length includes the initial posture; generation stops at the first step whose stop probability is at least 0.5, or at 50 steps).
   - Metric 3 is a proxy, not the paper's measure: the paper played the generated actions back on a real NAO (one trial per pattern) and counted the achieved tasks; we have no robot. Here a generated trajectory is achieved when its DTW-nearest recording among all 432 has the instructed motion, the arm on the side of the instructed color's cube, and the instructed speed. Caveat measured on the data: DTW warps time and hardly separates speeds: the mean DTW between recordings is {speeds["same pattern"]:.2f} for the same pattern in other sessions, {speeds["other speed"]:.2f} for the same verb and arm at the other speed, and {speeds["other"]:.2f} for another verb or arm. The proxy's speed part is therefore weak for trajectories far from every recording; Metric 2 is the reliable speed measure.
-- Departures from the paper: the decoders are unidirectional LSTMs (a biLSTM cannot generate step by step); the action decoder has an end-of-action output trained on the sequence mask; the binding loss is averaged over the batch, and pairs that share the action pattern and the description's groups are not treated as unpaired; the embeddings are GloVe 6B 50d or word vectors of a sentence encoder, not the paper's word2vec 300d (GoogleNews), which cannot be obtained here; the `{ctx.settings.preset}` preset{" is smaller than the paper's (see above)" if ctx.settings.preset != "paper" else " is the paper's"}; one seed per fold."""
+- Departures from the paper: the decoders are unidirectional LSTMs (a biLSTM cannot generate step by step); the action decoder has an end-of-action output trained on the sequence mask; the binding loss is averaged over the batch, and pairs that share the action pattern and the description's groups are not treated as unpaired; the embeddings are GloVe 6B 50d or word vectors of a sentence encoder, not the paper's word2vec 300d (GoogleNews), which cannot be obtained here; the `{ctx.settings.preset}` preset{" is smaller than the paper's (see above)" if ctx.settings.preset != "paper" else " is the paper's"};{_noise(ctx)} one seed per fold."""
+
+
+def _noise(ctx: Context) -> str:
+    from rprae_train import config
+
+    t = config.PRESETS[ctx.settings.preset].train
+    if t.retrofit_noise == 0:
+        return ""
+    return (
+        f" while training, rPRAE adds Gaussian noise to the pre-trained vectors of the trained words (parts of speech: {', '.join(t.retrofit_noise_on)})"
+        f" before the retrofit layer, each noise vector about {t.retrofit_noise:g} x as long as the word's distance d to the nearest trained word"
+        f" of another group of its part of speech (per dimension std {t.retrofit_noise:g} d / sqrt(dimensions)),"
+        " kept off the directions between the trained groups (`rprae_train.noise`); the paper has no such noise;"
+    )
 
 
 def _recording_distances(data: Path) -> dict[str, float]:

@@ -96,7 +96,7 @@ class Trainer:
         self.opt_rf = torch.optim.Adam(self.model.retrofit.parameters(), lr=self.cfg.lr) if self.model.retrofit else None
         self.rng = np.random.default_rng(run.seed)
         use_noise = self.cfg.retrofit_noise > 0 and self.model.retrofit is not None
-        self.noise = RetrofitNoise.fit(vectors, Fold(run.fold), self.cfg.retrofit_noise) if use_noise else None
+        self.noise = RetrofitNoise.fit(vectors, Fold(run.fold), self.cfg.retrofit_noise, self.cfg.retrofit_noise_on) if use_noise else None
         self.iteration = 0
 
     def sample(self) -> np.ndarray:
