@@ -35,7 +35,9 @@ def main(argv: list[str] | None = None) -> int:
         sequences = data.load(args.data)
         manifest = export.export_bundle(Path(args.checkpoint), emb, sequences, Path(args.out), n_frequent=args.words)
         if not args.no_evaluation:
-            summary = export.add_evaluation(manifest, sequences)["summary"]
+            evaluation = export.add_evaluation(manifest, sequences)
+            summary, re = evaluation["summary"], evaluation["reenact"]
+            print(f"reenactment (every recording): verb and arm {re['movement']:.3f}, speed {re['speed']:.3f}, dtw {re['dtw']:.3f}, still arm {re['still']:.3f}")
             print("evaluation (test actions, 0 unseen words): " + ", ".join(f"{k} {summary['test'][k]['0'] if isinstance(summary['test'][k], dict) else summary['test'][k]:.3f}" for k in ("experiment1", "dtw", "speed", "proxy")))
     except (FileNotFoundError, ValueError, KeyError) as e:
         print(f"export: error: {e}", file=sys.stderr)

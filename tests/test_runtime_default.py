@@ -11,14 +11,14 @@ import pytest
 
 import rprae_rt
 from rprae_rt import bundle as bundle_files
-from rprae_rt import default
+from rprae_rt import default, nao
 
 
 def test_the_default_bundle_ships_checked_and_small():
     b = bundle_files.read(rprae_rt.DEFAULT_BUNDLE)  # every sha256 checked
     assert sum(f.stat().st_size for f in b.path.iterdir()) <= 10 * 1024 * 1024
     training = b.manifest["training"]
-    assert (training["fold"], training["actions"], training["preset"], training["model"]) == (0, "all", "cpu-noise", "rprae")
+    assert (training["fold"], training["actions"], training["preset"], training["model"]) == (0, "all", "cpu", "rprae")
     assert sorted(b.manifest["trained_words"]) == sorted(w for w in b.manifest["groups"])  # every word trained on
 
 
@@ -46,9 +46,46 @@ def test_a_command_with_words_never_paired_with_actions_is_grounded():
     assert all(g.nearest in trained and -1.0 <= g.similarity <= 1.0 for g in unknown.grounding)
 
 
-def test_describe_round_trip_on_the_default_model():
-    text = rprae_rt.describe(rprae_rt.act("pull yellow slowly").joints)
-    assert all(w in default.model().bundle.manifest["tokens"] for w in text.split())
+VERBS, SPEEDS = ("push", "pull", "slide"), ("slowly", "fast")
+
+
+def seen_word_commands():
+    """Every scene, verb, color in the scene and speed, in the base words: 72 commands, the side of the color's cube."""
+    for scene in default.model().scenes:
+        for verb in VERBS:
+            for arm, color in zip(("left", "right"), scene):
+                for speed in SPEEDS:
+                    yield scene, f"{verb} {color} {speed}", (verb, arm, speed)
+
+
+@pytest.mark.nao
+def test_every_seen_word_command_moves_the_right_arm_the_right_way_at_the_right_speed(nao_behaviors):
+    """Metric 3's proxy on the shipped model: verb and arm of the DTW-nearest recording, speed by length."""
+    from rprae_rt import dtw
+    from rprae_train import metrics
+
+    recordings = [r.joints for r in nao_behaviors]
+    commands = list(seen_word_commands())
+    assert len(commands) == 72
+    actions = [rprae_rt.act(text, scene=scene) for scene, text, _ in commands]
+    nearest = dtw.matrix([a.joints for a in actions], recordings).argmin(axis=1)
+    achieved = [
+        nao.movement(nao_behaviors[k].pattern)[:2] == want[:2] and (a.steps <= 30) == (want[2] == "fast")
+        for a, k, (_, _, want) in zip(actions, nearest, commands)
+    ]
+    assert np.mean(achieved) >= 0.95, [c[1:] for c, ok in zip(commands, achieved) if not ok]
+    still = [metrics.still_arm_motion(a.joints, arm) for a, (_, _, (_, arm, _)) in zip(actions, commands)]
+    assert np.mean(still) < 0.1 and max(still) < 0.2  # the other arm stays nearly still (recordings: ~0.02; 0.064 / 0.12 measured)
+
+
+def test_describe_of_act_names_the_commands_groups():
+    groups = default.model().bundle.manifest["groups"]
+    commands = list(seen_word_commands())
+    named = [
+        [groups.get(w) for w in rprae_rt.describe(rprae_rt.act(text, scene=scene).joints, scene=scene).split()] == text.split()
+        for scene, text, _ in commands
+    ]
+    assert np.mean(named) >= 0.95, [c[1] for c, ok in zip(commands, named) if not ok]
 
 
 def test_bundle_argument_takes_a_path_or_a_model(tiny_bundle):

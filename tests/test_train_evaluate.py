@@ -31,9 +31,22 @@ class TestMetrics:
         with pytest.raises(ValueError, match="'green' is not in the scene"):
             metrics.instructed_arm("green", "red", "yellow")
 
-    def test_proxy(self):
-        assert metrics.proxy_achieved(40, "pull", "right", "fast")  # pattern 40: pull, right arm, fast
-        assert not metrics.proxy_achieved(40, "pull", "left", "fast")
+    def test_the_proxy_reads_verb_and_arm_from_the_nearest_recording_and_speed_from_the_length(self):
+        assert metrics.proxy_achieved(40, 27, "pull", "right", "fast")  # pattern 40: pull, right arm, fast
+        assert not metrics.proxy_achieved(40, 27, "pull", "left", "fast")
+        assert not metrics.proxy_achieved(40, 27, "push", "right", "fast")
+        assert not metrics.proxy_achieved(40, 38, "pull", "right", "fast")  # a fast recording, but a slow length
+        assert metrics.proxy_achieved(40, 38, "pull", "right", "slowly")  # the nearest recording's speed does not count
+
+    def test_the_still_arm_is_the_other_arms_largest_move_from_its_first_row(self):
+        joints = np.zeros((5, 10))
+        joints[:, :5] = np.linspace(0, 0.7, 5)[:, None]  # the left arm moves
+        joints[3, 7] = -0.05
+        joints += 0.3  # from any initial posture
+        assert metrics.still_arm_motion(joints, "left") == pytest.approx(0.05)
+        assert metrics.still_arm_motion(joints, "right") == pytest.approx(0.7)
+        with pytest.raises(ValueError, match="arm must be"):
+            metrics.still_arm_motion(joints, "both")
 
 
 class ReplayAgent:
@@ -45,6 +58,9 @@ class ReplayAgent:
 
     def describe(self, joints, images):
         return [tuple(GROUPS[g][0] for g in self.by_image[im.tobytes()].groups) + (BOS_EOS,) for im in images]
+
+    def reenact(self, joints, images):
+        return [self.by_image[im.tobytes()].joints for im in images]
 
     def act(self, words, images, starts):
         out = []
@@ -71,8 +87,12 @@ def test_replaying_the_paired_recording_scores_perfectly(subset):
     assert len(e1) == 72 and all(c.success for c in e1)
     assert len(e2) == 72 * 125
     assert all(c.dtw == 0.0 and c.speed_success and c.achieved for c in e2)
-    table = evaluate.summary(subset, e1, e2)
+    assert max(c.still for c in e2) < 0.05  # the recordings' still arm stays still
+    re = evaluate.reenactment(agent, subset)
+    assert all(c.dtw == 0.0 and c.movement_success and c.speed_success for c in re)
+    table = evaluate.summary(subset, e1, e2, re)
     assert table["test"]["experiment1"] == 1.0 and table["test"]["speed"] == {0: 1.0, 1: 1.0, 2: 1.0, 3: 1.0}
+    assert table["train"]["reenact"] == {"movement": 1.0, "speed": 1.0, "dtw": 0.0, "still": pytest.approx(table["train"]["still"][0])}
     assert {c.n_unseen for c in e2} == {0, 1, 2, 3}
     assert set(evaluate.by_parts_of_speech(e2).values()) == {1.0}
     per_word = evaluate.by_unseen_word(e2, fold)
@@ -84,6 +104,22 @@ def test_replaying_the_paired_recording_scores_perfectly(subset):
 def test_always_the_wrong_speed_scores_zero_on_metric_2(subset):
     e2 = evaluate.experiment2(ReplayAgent(subset, wrong_speed=True), subset[::6], Fold(1))
     assert not any(c.speed_success for c in e2)
+
+
+@pytest.mark.nao
+def test_the_mean_trajectory_of_all_recordings_fails_the_reenactment(subset):
+    """What the shared stop loss trained the decoder to (the action-fidelity issue): one average movement."""
+
+    class MeanAgent(ReplayAgent):
+        def reenact(self, joints, images):
+            steps = 26 + 12 * np.array([self.by_image[im.tobytes()].speed == "slowly" for im in images])
+            mean = np.mean([s.joints[:26] for s in subset], axis=0)
+            return [np.vstack([mean, np.repeat(mean[-1:], n - 26, axis=0)]) for n in steps]
+
+    re = evaluate.reenactment(MeanAgent(subset), subset)
+    assert all(c.speed_success for c in re)
+    assert evaluate.rate([c.movement_success for c in re]) <= 1 / 6 + 1e-9  # one movement of the six read from it
+    assert min(c.still for c in re) > 0.05
 
 
 @pytest.mark.nao
@@ -114,5 +150,7 @@ def test_evaluate_command_prints_the_tables_and_writes_json(tmp_path):
     assert "prae fold 3 (tiny" in res.stdout and res.stdout.count("| test |") == 4
     written = json.loads((tmp_path / "s.json").read_text())
     assert set(written["summary"]) == {"train", "test"} and set(written["summary"]["test"]["speed"]) == {"0", "1", "2", "3"}
-    assert set(written["test_by_parts_of_speech"]) == {"verb", "adj", "adv", "verb+adj", "adj+adv", "adv+verb", "all"}
+    assert list(written["by_parts_of_speech"]["train"]) == ["none", "verb", "adj", "adv", "verb+adj", "adj+adv", "adv+verb", "verb+adj+adv"]
+    assert set(written["reenact"]) == {"movement", "speed", "dtw", "still"}
+    assert "action autoencoder on each recording" in res.stdout
     assert set(written["test_by_unseen_word"]) == {"tug", "slip", "thrust", "cardinal", "olive", "cream", "gradually", "swiftly"}

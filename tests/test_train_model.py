@@ -6,7 +6,7 @@ import pytest
 import torch
 
 from rprae_train import losses
-from rprae_train.config import ModelConfig
+from rprae_train.config import LossWeights, ModelConfig
 from rprae_train.model import BOS_EOS_ID, RPRAE
 
 CFG = ModelConfig(embed_dim=6, units=8, z_dim=5, retrofit_hidden=(7, 7), max_steps=12)
@@ -109,3 +109,30 @@ def test_the_action_branch_does_not_reach_the_retrofit_layer():
         assert torch.equal(with_action, without)
     skipped = losses.compute(model(), batch(), action=False)
     assert set(skipped) == {"description", "binding", "total"}
+
+
+@pytest.mark.parametrize("detach_stop", [True, False])
+def test_the_detached_stop_loss_does_not_reach_the_decoders_recurrence(detach_stop):
+    """Through the decoder's state, the end-of-action loss's gradient drowned the joints' and the decoder learned
+    the mean recording; detached, it trains the head and, through the latent, the action encoder."""
+    m, b = model(), batch()
+    out = losses.compute(m, b, weights=LossWeights(description=0, action=0, binding=0), detach_stop=detach_stop)
+    out["total"].backward()
+    moved = {name.split(".")[1] for name, p in m.named_parameters() if name.startswith("action.") and p.grad is not None and p.grad.abs().sum() > 0}
+    assert moved == ({"stop", "encoder"} if detach_stop else {"stop", "encoder", "init_state", "decoder", "out"})
+
+
+def test_the_total_is_the_weighted_sum_of_the_unweighted_terms():
+    w = LossWeights(description=0.5, action=2.0, stop=0.1, binding=3.0)
+    out = losses.compute(model(), batch(), weights=w)
+    plain = losses.compute(model(), batch())
+    assert all(torch.equal(out[k], plain[k]) for k in ("description", "action", "stop", "binding"))
+    expected = 0.5 * out["description"] + 2.0 * out["action"] + 0.1 * out["stop"] + 3.0 * out["binding"]
+    torch.testing.assert_close(out["total"], expected)
+
+
+def test_detaching_the_stop_head_leaves_generation_unchanged():
+    m, b = model(), batch()
+    z = m.action.encode(b.joints, b.image, b.lengths)
+    for a, c in zip(m.action.decode(z, b.joints[:, 0], b.image, 9, True), m.action.decode(z, b.joints[:, 0], b.image, 9, False)):
+        torch.testing.assert_close(a, c, rtol=0, atol=0)

@@ -15,10 +15,12 @@ SECTIONS = (
     "## The paper's numbers",
     "## Protocol",
     "## Targets",
+    "## Reenactment",
     "## Table III",
     "## Table IV",
     "## Table V",
     "## Table VI",
+    "## The still arm",
     "## Which pre-trained embeddings",
     "## Per held-out word",
     "## Figures",
@@ -32,6 +34,13 @@ def test_plan_is_rprae_and_prae_per_embeddings_and_fold_plus_the_ablation():
     assert RunSpec("rprae", "joint", "a", 2) in runs and RunSpec("prae", "alternate", "b", 1) in runs
     assert len({r.name for r in runs}) == len(runs)
     assert reproduce.plan(["a"], [3], ablation=None) == [RunSpec("rprae", "alternate", "a", 3), RunSpec("prae", "alternate", "a", 3)]
+
+
+def test_seeds_repeat_the_plan_in_runs_of_their_own():
+    runs = reproduce.plan(["a"], [1, 2], ablation="a", seeds=(0, 7))
+    assert len(runs) == 2 * len(reproduce.plan(["a"], [1, 2], ablation="a"))
+    assert {r.seed for r in runs} == {0, 7} and len({r.name for r in runs}) == len(runs)
+    assert RunSpec("prae", "alternate", "a", 2, 7).name == "prae-a-fold2-seed7"
 
 
 def test_iterations_reads_the_last_whole_line_of_a_log(tmp_path):
@@ -63,24 +72,41 @@ def test_report_has_every_table_figure_and_run(reproduction):
     assert "nan" not in report.lower()
 
 
+def test_every_table_puts_the_papers_values_beside_ours(reproduction):
+    report = (reproduction / "report.md").read_text()
+    table4 = report.split("## Table IV", 1)[1].split("## Table V", 1)[0]
+    assert "| rPRAE, *paper* | 3.13 ± 0.36 | 24.29 ± 7.24 | 40.68 ± 12.46 | 56.76 ± 16.04 |" in table4
+    assert "| PRAE, *paper* | 17.17 ± 3.54 | 34.97 ± 3.75 | 49.46 ± 5.52 | 60.74 ± 6.26 |" in table4
+    ours = next(line for line in table4.splitlines() if line.startswith("| rPRAE, glove-6b-50d |"))
+    mean, delta = ours.split("|")[2].replace("±", " ").replace("(", " ").replace(")", " ").split()[::2]
+    assert float(delta) == pytest.approx(float(mean) - 3.131, abs=0.011)  # ours minus the paper's, training actions, 0 unseen
+    assert "| rPRAE, *paper* | 100.0 | 98.9 |" in report.split("## Table III", 1)[1]
+    table6 = report.split("## Table VI", 1)[1]
+    assert "| model | none | verb | adj | adv | verb+adj | adj+adv | adv+verb | verb+adj+adv |" in table6
+    assert "| rPRAE, *paper* | 94.4 | 83.3 | 55.6 | 94.4 | 55.6 | 50.0 | 83.3 | 55.6 |" in table6
+    targets = report.split("## Targets", 1)[1].split("\n## ", 1)[0]
+    assert "DTW at most 3.13 (the paper's rPRAE)" in targets and "at least 98.89%" in targets
+    assert targets.count("**met**") + targets.count("**not met**") == 8  # 8 targets for rPRAE with PRAE beside it
+
+
 def test_report_names_the_exact_command(reproduction):
     report = (reproduction / "report.md").read_text()
     command = report.split("Written by `", 1)[1].split("`", 1)[0]
-    assert "--preset tiny --folds 4 --embeddings glove-6b-50d --ablation glove-6b-50d --seed 0 --jobs 2" in command
+    assert "--preset tiny --folds 4 --embeddings glove-6b-50d --ablation glove-6b-50d --seeds 0 --jobs 2" in command
     assert command.startswith("rprae reproduce --data ") and f"--out {reproduction} " in command
 
 
 def test_evaluations_match_rprae_evaluate(reproduction, nao_data):
     from rprae_train import data, evaluate
 
-    folder = reproduction / "runs" / "rprae-glove-6b-50d-fold4"
+    folder = reproduction / "runs" / "rprae-glove-6b-50d-fold4-seed0"
     stored = json.loads((folder / "evaluation.json").read_text())
     again = json.loads(json.dumps(evaluate.checkpoint_report(folder / "checkpoint.pt", data.load(nao_data))))
     assert stored["summary"] == again["summary"] and stored["run"]["fold"] == 4 and stored["run"]["iteration"] == 20
 
 
 def test_an_interrupted_reproduction_resumes_without_retraining(reproduction, nao_data):
-    run = reproduction / "runs" / "prae-glove-6b-50d-fold4"
+    run = reproduction / "runs" / "prae-glove-6b-50d-fold4-seed0"
     log_before = (run / "log.jsonl").read_text()
     (run / "evaluation.json").unlink()  # as if killed after training, before its evaluation
     (reproduction / "report.md").unlink()
@@ -93,9 +119,19 @@ def test_an_interrupted_reproduction_resumes_without_retraining(reproduction, na
 def test_bad_arguments_are_named(nao_data, tmp_path, capsys):
     base = ["reproduce", "--data", str(nao_data), "--out", str(tmp_path)]
     assert cli.main([*base, "--folds", "0,6"]) == 2
-    assert "--folds takes folds 1..5" in capsys.readouterr().err
+    assert "--folds takes comma-separated folds 1..5" in capsys.readouterr().err
     assert cli.main([*base, "--preset", "huge"]) == 2
     assert "unknown preset 'huge'" in capsys.readouterr().err
+    assert cli.main([*base, "--folds", "a"]) == 2
+    assert "--folds takes comma-separated folds 1..5, got 'a'" in capsys.readouterr().err
+    for bad in ("0", "-1"):
+        with pytest.raises(SystemExit) as exit_:
+            cli.main([*base, "--jobs", bad])
+        assert exit_.value.code == 2 and f"argument --jobs: must be a positive integer, got {bad}" in capsys.readouterr().err
+    assert cli.main([*base, "--seeds", "0,x"]) == 2
+    assert "--seeds takes comma-separated integers" in capsys.readouterr().err
+    assert cli.main([*base, "--report", "../r.md"]) == 2
+    assert "--report is a file name" in capsys.readouterr().err
 
 
 def test_the_protocol_states_the_retrofit_noise_of_a_preset_that_has_it():

@@ -62,6 +62,18 @@ def test_the_frozen_part_stays_bitwise_unchanged(small_embeddings, fake_data):
         assert (rf_same, ae_same) == (not rf, not ae), f"iteration {i}"
 
 
+def test_the_updated_parts_gradient_is_clipped_to_the_configured_norm(small_embeddings, fake_data):
+    emb, _ = small_embeddings
+    for clip in (1e-3, 0.0):
+        t = trainer(emb, fake_data, n_ini=1, n_ch=1, grad_clip=clip)
+        for _ in range(3):  # an autoencoder, a retrofit, an autoencoder iteration
+            ae, _ = train.updates(t.iteration, t.cfg, True)
+            t.step()
+            updated = t.model.autoencoder_parameters() if ae else list(t.model.retrofit.parameters())
+            norm = torch.linalg.vector_norm(torch.stack([torch.linalg.vector_norm(p.grad) for p in updated])).item()
+            assert (norm <= 1e-3 * 1.0001) == (clip > 0), (clip, ae, norm)
+
+
 def test_same_seed_same_weights(small_embeddings, fake_data):
     emb, _ = small_embeddings
     a, b = trainer(emb, fake_data), trainer(emb, fake_data)
@@ -180,3 +192,21 @@ class TestRealData:
         first, last = history[:30], history[-30:]
         for key in ("description", "action", "binding"):  # action: on the autoencoder iterations, where it is computed
             assert np.mean([h[key] for h in last if key in h]) < 0.9 * np.mean([h[key] for h in first if key in h]), key
+
+    def test_a_short_run_reenacts_the_recordings_it_was_trained_on(self, sequences):
+        """The action autoencoder reproduces each movement, not the mean of all of them (the action-fidelity issue):
+        the code before the fix (stop loss shared with the decoder's state, no clipping) gave verb and arm right
+        58% and DTW 21.6 with this budget (docs/reproduction/README.md)."""
+        from rprae_train import evaluate
+        from rprae_train.agent import ModelAgent
+
+        emb = embeddings.load()
+        p = config.preset("cpu", model="prae", embed_dim=emb.dim, iterations=1200, batch=60)
+        t = train.Trainer(train.Run("prae", p, 1, 0, emb), sequences)
+        for _ in range(p.train.iterations):
+            t.step()
+        trained = [s for s in sequences if s.split == "train"]
+        cases = evaluate.reenactment(ModelAgent(t.model), trained)
+        assert evaluate.rate([c.movement_success for c in cases]) >= 0.95  # 98.1% measured
+        assert np.mean([c.dtw for c in cases]) <= 15.0  # 11.7 measured
+

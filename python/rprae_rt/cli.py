@@ -31,6 +31,16 @@ def _dtw(args: argparse.Namespace) -> int:
     return 0
 
 
+def _positive(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {value}")
+    return value
+
+
 def _scene(text: str) -> tuple[str, str]:
     parts = [p.strip() for p in text.split(",")]
     if len(parts) != 2 or not all(parts):
@@ -157,12 +167,15 @@ def _add_train(sub: Any) -> None:
     p.add_argument("--out", required=True, help="folder for checkpoint.pt and log.jsonl")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--resume", action="store_true", help="continue the checkpoint in --out")
-    p.add_argument("--iterations", type=int, help="override the preset's iteration count")
+    p.add_argument("--iterations", type=_positive, help="override the preset's iteration count")
     p.add_argument("--schedule", choices=["alternate", "joint"], help="alternate: Algorithm 1 (default); joint: the ablation")
-    p.add_argument("--threads", type=int, help="torch threads (default 1)")
-    p.add_argument("--checkpoint-every", type=int, help="iterations between checkpoints")
+    p.add_argument("--threads", type=_positive, help="torch threads (default 1)")
+    p.add_argument("--checkpoint-every", type=_positive, help="iterations between checkpoints")
     p.add_argument("--retrofit-noise", type=float, help="noise on the retrofit layer's input while training (rprae_train.noise; default the preset's)")
     p.add_argument("--retrofit-noise-on", metavar="PARTS", help="comma-separated parts of speech that get it: verb, adjective, adverb (default the preset's)")
+    p.add_argument("--loss-weights", metavar="TERM=W,...", help="weights of the loss terms description, action, stop, binding (default 1 each), e.g. stop=0.1")
+    p.add_argument("--grad-clip", type=float, help="largest global gradient norm of the part an iteration updates (default 1; 0: off)")
+    p.add_argument("--stop-gradient", choices=["detached", "shared"], help="detached (default): the end-of-action loss trains only its head; shared: also the decoder and encoder")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=_training("train"))
     p = sub.add_parser("evaluate", help="Experiments 1 and 2 of the paper for a checkpoint, on its fold")
@@ -175,10 +188,11 @@ def _add_train(sub: Any) -> None:
     p.add_argument("--out", required=True, help="folder for the runs, the figures and report.md; an existing one is resumed")
     p.add_argument("--preset", default="cpu", help="paper, cpu (default), cpu-noise or tiny")
     p.add_argument("--folds", default="1,2,3,4,5", help="comma-separated folds (default all five)")
-    p.add_argument("--jobs", type=int, help="training processes at a time (default: the number of CPUs)")
+    p.add_argument("--jobs", type=_positive, help="training processes at a time (default: the number of CPUs)")
     p.add_argument("--embeddings", default="glove-6b-50d,minilm-l6-v2-pca50", help="comma-separated embeddings to compare (rPRAE and PRAE each)")
     p.add_argument("--ablation", default=None, help="embeddings of the joint-schedule ablation (default: the first of --embeddings; 'none' skips it)")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seeds", default="0", help="comma-separated seeds: every run of the plan for each (default 0); cells are over folds and seeds")
+    p.add_argument("--report", default="report.md", help="the report's file name in --out (default report.md)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=_training("reproduce"))
 

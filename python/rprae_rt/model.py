@@ -121,7 +121,10 @@ class Model:
     def _generate(self, embedded: np.ndarray, images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
         """Retrofitted <BOS> w1 w2 w3 (B, 4, E) -> trajectories cut at the first stop."""
         sequence = np.concatenate([embedded, embedded[:, :1]], axis=1)  # <EOS> is the BOS vector
-        z = self._run("description_encoder.onnx", words=sequence)[0]
+        return self._decode(self._run("description_encoder.onnx", words=sequence)[0], images, starts)
+
+    def _decode(self, z: np.ndarray, images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
+        """Latents (B, Z) -> trajectories from the initial postures, cut at the first stop."""
         joints, stop = self._run("action_decoder.onnx", z=z, start=starts, image=images)
         threshold = float(self.bundle.manifest["stop_threshold"])
         return [j[: _length(s, threshold)].astype(np.float32) for j, s in zip(joints, stop)]
@@ -140,13 +143,25 @@ class Model:
         (three words and, when right, the end token). `describe` for many at once, without its checks."""
         if not trajectories:
             return []
+        tokens = self._run("description_decoder.onnx", z=self._encode_actions(trajectories, images))[0]
+        return [tuple(self._tokens[int(t)] for t in row) for row in tokens]
+
+    def reenact_batch(self, trajectories: Seq[np.ndarray], images: np.ndarray) -> list[np.ndarray]:
+        """B trajectories (T_i, 10) and initial images (B, 10) -> the action autoencoder's reconstruction of
+        each, generated from its first row: B trajectories (T'_i, 10) float32. Without checks (for evaluation)."""
+        if not trajectories:
+            return []
+        images = np.asarray(images, np.float32)
+        starts = np.stack([np.asarray(t[0], np.float32) for t in trajectories])
+        return self._decode(self._encode_actions(trajectories, images), images, starts)
+
+    def _encode_actions(self, trajectories: Seq[np.ndarray], images: np.ndarray) -> np.ndarray:
         lengths = np.array([len(t) for t in trajectories], np.int64)
         padded = np.zeros((len(trajectories), int(lengths.max()), 10), np.float32)
         for k, t in enumerate(trajectories):
             padded[k, : len(t)] = t
-        z = self._run("action_encoder.onnx", joints=padded, image=np.asarray(images, np.float32), lengths=lengths)[0]
-        tokens = self._run("description_decoder.onnx", z=z)[0]
-        return [tuple(self._tokens[int(t)] for t in row) for row in tokens]
+        z: np.ndarray = self._run("action_encoder.onnx", joints=padded, image=np.asarray(images, np.float32), lengths=lengths)[0]
+        return z
 
 
 def _length(stop: np.ndarray, threshold: float) -> int:

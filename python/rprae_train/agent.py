@@ -27,12 +27,24 @@ class ModelAgent:
 
     @torch.no_grad()
     def describe(self, joints: list[np.ndarray], images: np.ndarray) -> list[tuple[str, ...]]:
+        z = self._encode_actions(joints, torch.from_numpy(np.asarray(images, np.float32)))
+        return [tuple(TOKENS[i] for i in row) for row in self.model.describe(z).tolist()]
+
+    @torch.no_grad()
+    def reenact(self, joints: list[np.ndarray], images: np.ndarray) -> list[np.ndarray]:
+        image = torch.from_numpy(np.asarray(images, np.float32))
+        z = self._encode_actions(joints, image)
+        starts = torch.from_numpy(np.stack([np.asarray(j[0], np.float32) for j in joints]))
+        out, lengths = self.model.act(z, starts, image)
+        return [j[:n].numpy() for j, n in zip(out, lengths.tolist())]
+
+    def _encode_actions(self, joints: list[np.ndarray], image: torch.Tensor) -> torch.Tensor:
         lengths = torch.tensor([len(j) for j in joints])
         padded = torch.zeros(len(joints), int(lengths.max()), joints[0].shape[1])
         for k, j in enumerate(joints):
             padded[k, : len(j)] = torch.from_numpy(np.asarray(j, np.float32))
-        z = self.model.action.encode(padded, torch.from_numpy(np.asarray(images, np.float32)), lengths)
-        return [tuple(TOKENS[i] for i in row) for row in self.model.describe(z).tolist()]
+        z: torch.Tensor = self.model.action.encode(padded, image, lengths)
+        return z
 
     @torch.no_grad()
     def act(self, words: list[Description], images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
@@ -51,3 +63,6 @@ class BundleAgent:
 
     def act(self, words: list[Description], images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
         return self.model.act_batch(words, images, starts)
+
+    def reenact(self, joints: list[np.ndarray], images: np.ndarray) -> list[np.ndarray]:
+        return self.model.reenact_batch(joints, images)

@@ -19,7 +19,7 @@ from rprae_train.config import ModelConfig
 from rprae_train.model import RPRAE
 from rprae_train.synonyms import TOKENS
 
-FORMAT = 1
+FORMAT = 2  # 2: the end-of-action head reads (h, z)
 
 
 def save(path: Path, state: dict[str, Any]) -> None:

@@ -1,13 +1,13 @@
 """Model and training settings as small dataclasses, with named presets.
 
-`paper` is the rPRAE paper's setting; `cpu` (the default) is sized to train
-one fold in 15 minutes or less on a 2-core CPU machine; `cpu-noise` is `cpu`
-with noise on the adverbs' retrofit input (not the paper's).
+`paper` is the rPRAE paper's setting; `cpu` (the default) is smaller, sized to
+train one fold in under 25 minutes on one CPU core; `cpu-noise` is `cpu` with
+noise on the adverbs' retrofit input (not the paper's).
 """
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, dataclass, field, fields, replace
 from typing import Any, Literal
 
 from rprae_train.synonyms import PARTS_OF_SPEECH
@@ -45,6 +45,36 @@ class ModelConfig:
 
 
 @dataclass(frozen=True)
+class LossWeights:
+    """The weight of each term of the training objective (rprae_train.losses); the paper weighs all four 1."""
+
+    description: float = 1.0  # cross-entropy of the description decoder
+    action: float = 1.0  # mean squared error of the generated joints
+    stop: float = 1.0  # end-of-action binary cross-entropy
+    binding: float = 1.0  # Eq. 3
+
+    def __post_init__(self) -> None:
+        for name, value in asdict(self).items():
+            if not (isinstance(value, (int, float)) and 0.0 <= value < float("inf")):
+                raise ValueError(f"loss weight {name!r} must be a finite number >= 0, got {value!r}")
+
+    @classmethod
+    def parse(cls, text: str) -> LossWeights:
+        """'stop=0.1,action=2' -> those weights, the others 1."""
+        names = [f.name for f in fields(cls)]
+        values: dict[str, float] = {}
+        for item in (p.strip() for p in text.split(",")):
+            name, eq, value = item.partition("=")
+            if not eq or name.strip() not in names:
+                raise ValueError(f"loss weights are TERM=W with TERM among {', '.join(names)}, got {item!r}")
+            try:
+                values[name.strip()] = float(value)
+            except ValueError:
+                raise ValueError(f"loss weight {name.strip()!r} must be a number, got {value!r}") from None
+        return cls(**values)
+
+
+@dataclass(frozen=True)
 class TrainConfig:
     """How to train: Algorithm 1's schedule, optimizer, batch and length."""
 
@@ -58,10 +88,22 @@ class TrainConfig:
     # group (rprae_train.noise); 0 is the paper.
     retrofit_noise: float = 0.0
     retrofit_noise_on: tuple[str, ...] = ("verb", "adjective", "adverb")  # the parts of speech that get it
+    loss_weights: LossWeights = field(default_factory=LossWeights)
+    # The end-of-action head reads the decoder's state detached, so that its loss trains only that head:
+    # shared, its gradient (~80x the joints') drove the decoder to the mean of all recordings.
+    detach_stop: bool = True
+    # The largest global gradient norm of the part an iteration updates (0: no clipping). Unclipped, the LSTMs'
+    # occasional gradient spikes undid training after a few thousand iterations.
+    grad_clip: float = 1.0
     checkpoint_every: int = 500
     threads: int = 1  # torch threads; folds run as parallel processes instead
 
     def __post_init__(self) -> None:
+        for name in ("iterations", "batch", "n_ch", "checkpoint_every", "threads"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"{name} must be at least 1, got {getattr(self, name)}")
+        if not 0.0 <= self.grad_clip < float("inf"):
+            raise ValueError(f"grad_clip must be a finite number >= 0 (0: off), got {self.grad_clip!r}")
         if not 0.0 <= self.retrofit_noise < float("inf"):
             raise ValueError(f"retrofit_noise must be a finite number >= 0, got {self.retrofit_noise!r}")
         unknown = [p for p in self.retrofit_noise_on if p not in PARTS_OF_SPEECH]
@@ -76,6 +118,11 @@ class TrainConfig:
         d = dict(d)
         if "retrofit_noise_on" in d:
             d["retrofit_noise_on"] = tuple(d["retrofit_noise_on"])
+        if "loss_weights" in d:
+            d["loss_weights"] = LossWeights(**d["loss_weights"])
+        # A config written before these fields existed was trained with the stop loss shared and without clipping.
+        d.setdefault("detach_stop", False)
+        d.setdefault("grad_clip", 0.0)
         return cls(**d)
 
 
@@ -89,10 +136,11 @@ class Preset:
 PRESETS: dict[str, Preset] = {
     # Section IV of the paper: 500 units, z = 500, 100 epochs of 173 batches of 120.
     "paper": Preset("paper"),
-    "cpu": Preset("cpu", ModelConfig(units=100, z_dim=100), TrainConfig(iterations=6000)),
-    # cpu with noise on the adverbs' input to the retrofit layer (rprae_train.noise): not the paper's;
-    # measured in docs/reproduction/cpu-noise/.
-    "cpu-noise": Preset("cpu-noise", ModelConfig(units=100, z_dim=100), TrainConfig(iterations=6000, retrofit_noise=0.5, retrofit_noise_on=("adverb",))),
+    # 12,000 iterations: with Algorithm 1's alternation, 6,000 autoencoder updates, about what the action
+    # decoder needs to reproduce the recordings (docs/reproduction/README.md).
+    "cpu": Preset("cpu", ModelConfig(units=100, z_dim=100), TrainConfig(iterations=12_000)),
+    # cpu with noise on the adverbs' input to the retrofit layer (rprae_train.noise): not the paper's.
+    "cpu-noise": Preset("cpu-noise", ModelConfig(units=100, z_dim=100), TrainConfig(iterations=12_000, retrofit_noise=0.5, retrofit_noise_on=("adverb",))),
     # For tests: seconds, not minutes.
     "tiny": Preset("tiny", ModelConfig(units=16, z_dim=16, retrofit_hidden=(32, 32)), TrainConfig(iterations=20, batch=16, n_ch=5, checkpoint_every=5)),
 }

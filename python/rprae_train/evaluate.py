@@ -11,14 +11,18 @@ from __future__ import annotations
 from collections.abc import Sequence as Seq
 from dataclasses import dataclass
 import os
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
 from rprae_rt import dtw
+from rprae_rt.nao import movement
 from rprae_train import metrics
 from rprae_train.data import Sequence
 from rprae_train.folds import Description, Fold
+
+if TYPE_CHECKING:
+    from rprae_train.model import RPRAE
 
 
 class Agent(Protocol):
@@ -30,6 +34,11 @@ class Agent(Protocol):
 
     def act(self, words: list[Description], images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
         """Descriptions, initial images (B, 10), initial postures (B, 10) -> trajectories (T_i, 10)."""
+        ...
+
+    def reenact(self, joints: list[np.ndarray], images: np.ndarray) -> list[np.ndarray]:
+        """Trajectories (T_i, 10) and initial images (B, 10) -> action encoder -> z -> action decoder
+        from each trajectory's first row: the action autoencoder's reconstruction (T'_i, 10)."""
         ...
 
 
@@ -49,10 +58,21 @@ class ActCase:
     dtw: float
     speed_success: bool
     achieved: bool  # Metric 3's proxy
+    still: float  # how far the arm that should stay still moves (metrics.still_arm_motion)
 
     @property
     def n_unseen(self) -> int:
         return sum(self.unseen)
+
+
+@dataclass(frozen=True)
+class ReenactCase:
+    index: int  # into the sequences: the recording autoencoded
+    steps: int
+    dtw: float  # to the recording
+    movement_success: bool  # the DTW-nearest recording has the recording's verb and arm
+    speed_success: bool  # Metric 2 on the generated length
+    still: float
 
 
 def experiment1(agent: Agent, sequences: list[Sequence], batch: int = 512) -> list[DescribeCase]:
@@ -86,40 +106,73 @@ def experiment2(agent: Agent, sequences: list[Sequence], fold: Fold, batch: int 
                     len(g),
                     float(score),
                     metrics.speed_success(len(g), s.speed),
-                    metrics.proxy_achieved(int(near), s.verb, arm, s.speed),
+                    metrics.proxy_achieved(int(near), len(g), s.verb, arm, s.speed),
+                    metrics.still_arm_motion(g, arm),
                 )
             )
     return out
+
+
+def reenactment(agent: Agent, sequences: list[Sequence]) -> list[ReenactCase]:
+    """The action autoencoder on every recording, read as the proxy reads a generated action."""
+    generated = agent.reenact([s.joints for s in sequences], np.stack([s.image for s in sequences]))
+    scores = dtw.pairs(generated, [s.joints for s in sequences])
+    nearest = metrics.nearest_patterns(generated, [s.joints for s in sequences], [s.pattern for s in sequences])
+    return [
+        ReenactCase(
+            i, len(g), float(score), movement(int(near))[:2] == (s.verb, s.arm), metrics.speed_success(len(g), s.speed), metrics.still_arm_motion(g, s.arm)
+        )
+        for i, (s, g, score, near) in enumerate(zip(sequences, generated, scores, nearest))
+    ]
 
 
 def rate(flags: Seq[bool]) -> float:
     return float(np.mean(flags)) if len(flags) else float("nan")
 
 
-def summary(sequences: list[Sequence], e1: list[DescribeCase], e2: list[ActCase]) -> dict[str, dict[str, object]]:
-    """Per action split: Experiment 1 success, and Metrics 1-3 by number of unseen words."""
+def mean(values: Seq[float]) -> float:
+    return float(np.mean(values)) if len(values) else float("nan")
+
+
+def summary(sequences: list[Sequence], e1: list[DescribeCase], e2: list[ActCase], re: list[ReenactCase]) -> dict[str, dict[str, object]]:
+    """Per action split: Experiment 1 success, Metrics 1-3 and the still arm's move by number of unseen
+    words, and the action autoencoder's reenactment (movement, speed, DTW, still arm)."""
     out: dict[str, dict[str, object]] = {}
     for split in ("train", "test"):
         d = [c for c in e1 if sequences[c.index].split == split]
         a = [c for c in e2 if sequences[c.index].split == split]
+        r = [c for c in re if sequences[c.index].split == split]
         by_n = {n: [c for c in a if c.n_unseen == n] for n in range(4)}
         out[split] = {
             "experiment1": rate([c.success for c in d]),
-            "dtw": {n: float(np.mean([c.dtw for c in cs])) if cs else float("nan") for n, cs in by_n.items()},
+            "dtw": {n: mean([c.dtw for c in cs]) for n, cs in by_n.items()},
             "speed": {n: rate([c.speed_success for c in cs]) for n, cs in by_n.items()},
             "proxy": {n: rate([c.achieved for c in cs]) for n, cs in by_n.items()},
+            "still": {n: mean([c.still for c in cs]) for n, cs in by_n.items()},
+            "reenact": _reenact_summary(r),
         }
     return out
 
 
+def _reenact_summary(cases: list[ReenactCase]) -> dict[str, float]:
+    return {
+        "movement": rate([c.movement_success for c in cases]),
+        "speed": rate([c.speed_success for c in cases]),
+        "dtw": mean([c.dtw for c in cases]),
+        "still": mean([c.still for c in cases]),
+    }
+
+
+# Table VI's columns, named as in the paper: which parts of speech (verb, adjective, adverb) were unseen.
 PARTS = {
+    (False, False, False): "none",
     (True, False, False): "verb",
     (False, True, False): "adj",
     (False, False, True): "adv",
     (True, True, False): "verb+adj",
     (False, True, True): "adj+adv",
     (True, False, True): "adv+verb",
-    (True, True, True): "all",
+    (True, True, True): "verb+adj+adv",
 }
 
 
@@ -138,14 +191,17 @@ def by_unseen_word(cases: list[ActCase], fold: Fold) -> dict[str, dict[str, floa
 
 
 def report(agent: Agent, sequences: list[Sequence], fold: Fold) -> dict[str, Any]:
-    """Experiments 1 and 2 as plain data: summary, test_by_parts_of_speech, test_by_unseen_word."""
+    """Experiments 1 and 2 and the reenactment as plain data: summary (per action split), reenact (all
+    recordings), by_parts_of_speech (per split), test_by_unseen_word."""
     e1 = experiment1(agent, sequences)
     e2 = experiment2(agent, sequences, fold)
-    test = [c for c in e2 if sequences[c.index].split == "test"]
+    re = reenactment(agent, sequences)
+    split = {c.index: sequences[c.index].split for c in e1}
     return {
-        "summary": summary(sequences, e1, e2),
-        "test_by_parts_of_speech": by_parts_of_speech(test),
-        "test_by_unseen_word": by_unseen_word(test, fold),
+        "summary": summary(sequences, e1, e2, re),
+        "reenact": _reenact_summary(re),
+        "by_parts_of_speech": {sp: by_parts_of_speech([c for c in e2 if split[c.index] == sp]) for sp in ("train", "test")},
+        "test_by_unseen_word": by_unseen_word([c for c in e2 if split[c.index] == "test"], fold),
     }
 
 
@@ -156,7 +212,28 @@ def checkpoint_report(path: str | os.PathLike[str], sequences: list[Sequence]) -
 
     model, meta = checkpoint.load_model(path)
     run = {k: meta[k] for k in ("model", "preset", "fold", "actions", "seed", "iteration", "embeddings", "model_config", "train_config")}
-    return {"run": run, **report(ModelAgent(model), sequences, Fold(int(meta["fold"])))}
+    fold = Fold(int(meta["fold"]))
+    return {"run": run, **report(ModelAgent(model), sequences, fold), "grounding": grounding(model, fold)}
+
+
+def grounding(model: RPRAE, fold: Fold) -> list[dict[str, Any]]:
+    """Each held-out word's nearest trained word and cosine, pre-trained and as the description RAE sees it."""
+    import torch
+
+    from rprae_train.synonyms import TOKENS, WORDS, group_of
+
+    trained = [w for w in WORDS if w not in fold.unseen]
+    with torch.no_grad():
+        tables = {"pretrained": model.token_vectors.numpy(), "retrofitted": model.token_table().numpy()}
+    out: list[dict[str, Any]] = []
+    for w in sorted(fold.unseen):
+        row: dict[str, Any] = {"word": w, "group": group_of(w)}
+        for name, table in tables.items():
+            unit = table / np.linalg.norm(table, axis=1, keepdims=True)
+            sims = unit[[TOKENS.index(t) for t in trained]] @ unit[TOKENS.index(w)]
+            row[name] = {"nearest": trained[int(sims.argmax())], "cosine": float(sims.max())}
+        out.append(row)
+    return out
 
 
 def bundle_report(path: str | os.PathLike[str], sequences: list[Sequence]) -> dict[str, Any]:

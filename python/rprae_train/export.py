@@ -72,16 +72,18 @@ class _DescriptionEncoder(nn.Module):
 class _ActionDecoder(nn.Module):
     """`ActionRAE.decode` with sigmoid stop probabilities, written for few graph nodes per step (onnxruntime's
     cost is per node): sigmoid(x) = (1 + tanh(x / 2)) / 2, so the gates take one tanh of half-scaled
-    weights and one affine map, and joints and stop come from one matrix product and one tanh. Each
-    step's row (joints, tanh of half the stop logit) is fed back whole; its stop column has zero
-    input weight. The parity test holds it to the model."""
+    weights and one affine map, and joints and stop come from one matrix product and one tanh (the stop
+    logit's part from z is computed once, into the product's per-row bias). Each step's row (joints,
+    tanh of half the stop logit) is fed back whole; its stop column has zero input weight. The parity
+    test holds it to the model."""
 
     weight: torch.Tensor  # (J + 1 + I + U, 4U): the cell's weights for (row, image, h), gates i, f, o halved
     bias: torch.Tensor  # (4U,)
     scale: torch.Tensor  # (4U,): 0.5 for i, f, o; 1 for g
     shift: torch.Tensor  # (4U,): 0.5 for i, f, o; 0 for g
-    head_weight: torch.Tensor  # (U, J + 1): joints and half the stop logit
+    head_weight: torch.Tensor  # (U, J + 1): joints and half the stop logit, from h
     head_bias: torch.Tensor  # (J + 1,)
+    stop_z: torch.Tensor  # (Z, J + 1): half the stop logit from z (zero for the joints' columns)
 
     def __init__(self, m: RPRAE) -> None:
         super().__init__()
@@ -97,12 +99,15 @@ class _ActionDecoder(nn.Module):
         self.register_buffer("bias", ((cell.bias_ih + cell.bias_hh) * half).detach().clone())
         self.register_buffer("scale", half.clone())
         self.register_buffer("shift", torch.where(sigmoid, 0.5, 0.0))
-        self.register_buffer("head_weight", torch.cat([a.out.weight, 0.5 * a.stop.weight]).T.detach().clone())
+        stop_h, stop_z = a.stop.weight[:, :units], a.stop.weight[:, units:]
+        self.register_buffer("head_weight", torch.cat([a.out.weight, 0.5 * stop_h]).T.detach().clone())
         self.register_buffer("head_bias", torch.cat([a.out.bias, 0.5 * a.stop.bias]).detach().clone())
+        self.register_buffer("stop_z", torch.cat([torch.zeros(joints, stop_z.shape[1]), 0.5 * stop_z]).T.detach().clone())
 
     def forward(self, z: torch.Tensor, start: torch.Tensor, image: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         steps, units, joints = self.m.cfg.max_steps, self.m.cfg.units, self.m.cfg.n_joints
         h, c = self.m.action.init_state(z)
+        head_bias = torch.addmm(self.head_bias, z, self.stop_z)  # (B, J + 1), the same at every step
         row = torch.cat([start, torch.zeros_like(start[:, :1])], dim=1)  # stop probability 0.5, unused
         rows = [row]
         for _ in range(1, steps):
@@ -110,7 +115,7 @@ class _ActionDecoder(nn.Module):
             i, f, g, o = torch.split(gates, units, dim=1)
             c = f * c + i * g
             h = o * c.tanh()
-            row = torch.addmm(self.head_bias, h, self.head_weight).tanh()
+            row = torch.addmm(head_bias, h, self.head_weight).tanh()
             rows.append(row)
         out = torch.cat(rows, dim=1).reshape(-1, steps, joints + 1)
         return out[:, :, :joints], out[:, :, joints] * 0.5 + 0.5
@@ -207,6 +212,8 @@ def add_evaluation(manifest_path: Path, sequences: list[Sequence]) -> dict[str, 
         "fold": training["fold"],
         "actions_trained_on": training["actions"],
         "summary": result["summary"],
+        "reenact": result["reenact"],
+        "by_parts_of_speech": result["by_parts_of_speech"],
         "test_by_unseen_word": result["test_by_unseen_word"],
     }
     if training["actions"] == "all" and training["fold"] == 0:

@@ -8,6 +8,7 @@ import torch
 import torch.nn.functional as F
 from torch.profiler import record_function
 
+from rprae_train.config import LossWeights
 from rprae_train.model import BOS_EOS_ID, RPRAE
 
 
@@ -37,13 +38,16 @@ def binding(z_act: torch.Tensor, z_dsc: torch.Tensor, same: torch.Tensor, margin
     return by_description + by_action + paired.mean()
 
 
-def compute(model: RPRAE, batch: Batch, *, action: bool = True, noise: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
-    """The losses of one batch; 'total' is their sum. Profiler labels name the parts.
+def compute(
+    model: RPRAE, batch: Batch, *, action: bool = True, noise: torch.Tensor | None = None, weights: LossWeights = LossWeights(), detach_stop: bool = True
+) -> dict[str, torch.Tensor]:
+    """The losses of one batch, unweighted; 'total' is their sum by `weights`. Profiler labels name the parts.
 
     With ``action=False`` (an iteration that updates only the retrofit layer)
     the action branch is not decoded and z_act is a constant: neither the
     joint nor the stop loss reaches the retrofit layer, so its gradient is the
-    same, and an iteration costs about half. `noise` goes to `RPRAE.token_table`.
+    same, and an iteration costs about half. `noise` goes to `RPRAE.token_table`;
+`detach_stop` to `ActionRAE.decode`.
     """
     with record_function("description forward"):
         table = model.token_table(noise)
@@ -56,7 +60,7 @@ def compute(model: RPRAE, batch: Batch, *, action: bool = True, noise: torch.Ten
         z_act = model.action.encode(batch.joints, batch.image, batch.lengths)
         if action:
             steps = batch.joints.shape[1]
-            joints, stop_logits = model.action.decode(z_act, batch.joints[:, 0], batch.image, steps)
+            joints, stop_logits = model.action.decode(z_act, batch.joints[:, 0], batch.image, steps, detach_stop)
             t = torch.arange(steps, device=joints.device)[None, :]
             rows = (t >= 1) & (t < batch.lengths[:, None])  # generated rows that exist in the recording
             out["action"] = ((joints - batch.joints) ** 2)[rows].mean()
@@ -65,5 +69,5 @@ def compute(model: RPRAE, batch: Batch, *, action: bool = True, noise: torch.Ten
     with record_function("binding forward"):
         same = batch.pattern[:, None] == batch.pattern[None, :]
         out["binding"] = binding(z_act, z_dsc, same, model.cfg.margin)
-    out["total"] = sum(out.values(), torch.zeros(()))
+    out["total"] = sum((getattr(weights, k) * v for k, v in out.items()), torch.zeros(()))
     return out

@@ -6,10 +6,15 @@
   between the generated trajectory (all 10 joints, initial posture included)
   and the paired recording.
 - Metric 2 (Table V): at most 30 steps for fast, more than 30 for slowly.
-- Metric 3 (Table VI) needs a real NAO; our proxy, named as such: the
-  generated trajectory is achieved when its DTW-nearest recording among all
-  432 has the instructed verb, the arm on the side of the instructed color's
-  cube, and the instructed speed.
+- Metric 3 (Table VI) needs a real NAO, whose test read the hand on the
+  correct side, the correct direction (push/pull/slide) and an appropriate
+  speed. Our proxy, named as such: verb and arm of the generated trajectory's
+  DTW-nearest recording among all 432, speed from its length (Metric 2), all
+  three as instructed. DTW hardly separates speeds (same movement at the other
+  speed: 1.7 against 1.2), so the speed is not taken from the nearest recording.
+- The still arm: in every recording only one arm moves (the other stays within
+  about 0.02 of its initial posture); `still_arm_motion` measures how far the
+  arm that should stay still moves in a generated trajectory.
 """
 
 from __future__ import annotations
@@ -46,11 +51,22 @@ def instructed_arm(color: str, left_color: str, right_color: str) -> str:
     return "left" if color == left_color else "right"
 
 
-def proxy_achieved(nearest_pattern: int, verb: str, arm: str, speed: str) -> bool:
-    """Metric 3's proxy, given the pattern of the generated trajectory's DTW-nearest recording."""
+def proxy_achieved(nearest_pattern: int, steps: int, verb: str, arm: str, speed: str) -> bool:
+    """Metric 3's proxy: the DTW-nearest recording's verb and arm, and the generated length's speed."""
     if verb not in VERBS:
         raise ValueError(f"verb must be one of {VERBS}, got {verb!r}")
-    return movement(nearest_pattern) == (verb, arm, speed)
+    return movement(nearest_pattern)[:2] == (verb, arm) and speed_success(steps, speed)
+
+
+ARM_COLUMNS = {"left": slice(0, 5), "right": slice(5, 10)}
+
+
+def still_arm_motion(joints: np.ndarray, arm: str) -> float:
+    """joints (T, 10): the largest move of any joint of the arm other than `arm` from its initial posture."""
+    if arm not in ARM_COLUMNS:
+        raise ValueError(f"arm must be 'left' or 'right', got {arm!r}")
+    still = np.asarray(joints)[:, ARM_COLUMNS["right" if arm == "left" else "left"]]
+    return float(np.abs(still - still[0]).max())
 
 
 def nearest_patterns(generated: list[np.ndarray], recordings: list[np.ndarray], patterns: Seq[int]) -> np.ndarray:

@@ -118,7 +118,7 @@ class ActionRAE(nn.Module):
         self.init_state = _InitialState(cfg.z_dim, cfg.units)
         self.decoder = nn.LSTMCell(features, cfg.units)
         self.out = nn.Linear(cfg.units, cfg.n_joints)
-        self.stop = nn.Linear(cfg.units, 1)
+        self.stop = nn.Linear(cfg.units + cfg.z_dim, 1)  # reads (h, z)
 
     def encode(self, joints: torch.Tensor, image: torch.Tensor, lengths: torch.Tensor) -> torch.Tensor:
         """joints (B, T, 10), image (B, 10) fed at every step, lengths (B,) -> z_act (B, Z)."""
@@ -126,16 +126,20 @@ class ActionRAE(nn.Module):
         z: torch.Tensor = self.encoder(x, lengths)
         return z
 
-    def decode(self, z: torch.Tensor, start: torch.Tensor, image: torch.Tensor, steps: int) -> tuple[torch.Tensor, torch.Tensor]:
+    def decode(self, z: torch.Tensor, start: torch.Tensor, image: torch.Tensor, steps: int, detach_stop: bool = True) -> tuple[torch.Tensor, torch.Tensor]:
         """From the initial posture `start` (B, 10), each step fed its own previous joints:
-        joints (B, steps, 10) with row 0 = start, and stop logits (B, steps) (index 0 unused, 0)."""
+        joints (B, steps, 10) with row 0 = start, and stop logits (B, steps) (index 0 unused, 0).
+
+        The end-of-action head reads the decoder's state h and the latent z. With `detach_stop`, h is
+        read detached: the stop loss then trains the head and, through z, the encoder, but not the
+        decoder's recurrence, which it otherwise drove to the mean of all recordings."""
         h, c = self.init_state(z)
         prev, rows, stops = start, [start], [torch.zeros_like(start[:, 0])]
         for _ in range(1, steps):
             h, c = self.decoder(torch.cat([prev, image], dim=1), (h, c))
             prev = torch.tanh(self.out(h))
             rows.append(prev)
-            stops.append(self.stop(h)[:, 0])
+            stops.append(self.stop(torch.cat([h.detach() if detach_stop else h, z], dim=1))[:, 0])
         return torch.stack(rows, dim=1), torch.stack(stops, dim=1)
 
 

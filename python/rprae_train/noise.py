@@ -1,19 +1,15 @@
 """Noise on the retrofit layer's input while training (TrainConfig.retrofit_noise; 0, the paper, turns it off).
 
-The retrofit layer learns from the 32 trained words only, and an unseen word
-lands wherever the layer happens to send it: in our reproduction, fold 4's
-"tardily" and "rapidly" were read as the other speed although their
-pre-trained neighbours had the right one. Gaussian noise on each trained
-word's vector makes the layer map a neighbourhood of the word, not a point.
-Isotropic noise also blurred the close colour vectors of the MiniLM table
-until the description autoencoder lost the colours, so the noise is kept off
-the directions that separate the trained groups (the differences of their
-mean vectors within each part of speech). Its scale per word is a fraction of
-the distance to the nearest trained word of another group of its part of
-speech; held-out words, BOS/EOS and the parts of speech not named get none.
-On every part of speech it still made the description autoencoder drop the
-colours on some folds; on adverbs alone (the `cpu-noise` preset) it did not,
-and raised speed success with unseen words (docs/reproduction/cpu-noise/).
+The retrofit layer learns from the trained words only, and an unseen word
+lands wherever the layer happens to send it, even when its pre-trained
+neighbours are its synonyms. Gaussian noise on each trained word's vector
+makes the layer map a neighbourhood of the word, not a point. Isotropic noise
+blurs close vectors (the colours of the MiniLM table) until the description
+autoencoder loses them, so the noise is kept off the directions that separate
+the trained groups (the differences of their mean vectors within each part of
+speech). Its scale per word is a fraction of the distance to the nearest
+trained word of another group of its part of speech; held-out words, BOS/EOS
+and the parts of speech not named get none. Measured in docs/reproduction/.
 """
 
 from __future__ import annotations

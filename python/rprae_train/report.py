@@ -16,18 +16,13 @@ from typing import Any
 
 import numpy as np
 
+from rprae_train import paper
 from rprae_train.reproduce import RunSpec, Settings
 
 Result = dict[str, Any]
 LABELS = {"rprae": "rPRAE", "prae": "PRAE", "rprae-joint": "rPRAE, joint schedule (ablation)"}
 N_UNSEEN = ("0", "1", "2", "3")
-PARTS = ("verb", "adj", "adv", "verb+adj", "adj+adv", "adv+verb", "all")
-PAPER_NOTE = (
-    "The paper's own values of Tables III-VI are not available in this workplace (only the paper's abstract and "
-    "introduction could be reached, and no copy of the paper is in the repository or shared/), so the columns "
-    "for them are left out rather than typed in from memory; the target that compares with them is marked "
-    "as not judged."
-)
+SPLITS = (("train", "training actions"), ("test", "test actions"))
 
 
 @dataclass(frozen=True)
@@ -43,13 +38,15 @@ class Context:
 def render(ctx: Context) -> str:
     parts = [
         _header(ctx),
-        "## The paper's numbers\n\n" + PAPER_NOTE,
+        _paper_note(),
         _protocol(ctx),
         _targets(ctx),
+        _reenactment(ctx),
         _table3(ctx),
-        _by_unseen(ctx, "Table IV: DTW between generated and recorded trajectories (Metric 1, lower is better)", "dtw", _number),
-        _by_unseen(ctx, "Table V: speed success (Metric 2)", "speed", _percent),
+        _by_unseen(ctx, "Table IV: DTW between generated and recorded trajectories (Metric 1, lower is better)", "dtw", _number, _paper_dtw),
+        _by_unseen(ctx, "Table V: speed success (Metric 2)", "speed", _percent, _paper_speed),
         _table6(ctx),
+        _by_unseen(ctx, "The still arm: how far the arm that should stay still moves (normalized units; recordings about 0.02)", "still", _number),
         _embeddings(ctx),
         _per_word(ctx),
         _grounding(ctx),
@@ -81,14 +78,40 @@ def _stats(values: Seq[float]) -> tuple[float, float]:
     return float(v.mean()), float(v.std(ddof=1)) if len(v) > 1 else 0.0
 
 
-def _percent(values: Seq[float]) -> str:
+def _percent(values: Seq[float], paper_value: float | None = None) -> str:
     m, s = _stats(values)
-    return "–" if m != m else f"{100 * m:.1f} ± {100 * s:.1f}"
+    if m != m:
+        return "–"
+    return f"{100 * m:.1f} ± {100 * s:.1f}" + ("" if paper_value is None else f" ({100 * (m - paper_value):+.1f})")
 
 
-def _number(values: Seq[float]) -> str:
+def _number(values: Seq[float], paper_value: float | None = None) -> str:
     m, s = _stats(values)
-    return "–" if m != m else f"{m:.2f} ± {s:.2f}"
+    if m != m:
+        return "–"
+    return f"{m:.2f} ± {s:.2f}" + ("" if paper_value is None else f" ({m - paper_value:+.2f})")
+
+
+def _paper_dtw(split: str, label: str, n: str) -> tuple[str, float] | None:
+    """The paper's cell for our model `label` (its text, its mean) or None where the paper has no such model."""
+    cells = paper.tables().dtw[split].get(label)
+    if cells is None:
+        return None
+    m, sd = cells[n]
+    return f"{m:.2f} ± {sd:.2f}", m
+
+
+def _paper_speed(split: str, label: str, n: str) -> tuple[str, float] | None:
+    value = paper.tables().speed[split].get(label, {}).get(n)
+    return None if value is None else (f"{100 * value:.1f}", value)
+
+
+def _paper_achievement(split: str, label: str, column: str) -> tuple[str, float] | None:
+    value = paper.tables().achievement[split].get(label, {}).get(column)
+    return None if value is None else (f"{100 * value:.1f}", value)
+
+
+PaperCell = Callable[[str, str, str], "tuple[str, float] | None"]
 
 
 def _name(label: str, embeddings: str) -> str:
@@ -121,11 +144,25 @@ Written by `{_command(ctx)}`
 on {time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}, Python {platform.python_version()}, {platform.machine()}, {_cpus()} CPUs.
 
 - Preset `{s.preset}`: model {preset.model.to_dict()}; training {preset.train.to_dict()} (PRAE: the same without the retrofit layer; the ablation: schedule `joint`).
-- Seed {s.seed} for every run; folds {folds}; {len(ctx.runs)} runs, {ctx.jobs} single-threaded processes at a time.
+- Seeds {sorted({r.seed for r in ctx.runs})}; folds {folds}; {len(ctx.runs)} runs, {ctx.jobs} single-threaded processes at a time.
 - Training time, summed over runs (each run's iterations): {train_total / 60:.1f} min; wall time of the invocation that wrote this report: {ctx.seconds / 60:.1f} min (a resumed reproduction counts only its own part).
 - Embeddings:
 {emb_lines}
-- Every cell is the mean ± sample standard deviation over the folds (one run per fold)."""
+- Every cell is the mean ± sample standard deviation over the runs of its model: {_over(ctx)}."""
+
+
+def _over(ctx: Context) -> str:
+    seeds = {r.seed for r in ctx.runs}
+    return "one run per fold" if len(seeds) == 1 else f"one run per fold and seed ({len(seeds)} seeds)"
+
+
+def _paper_note() -> str:
+    return (
+        "## The paper's numbers\n\n"
+        f"From {paper.tables().source} (`rprae_train/paper_tables.json`). In every table the rows marked *paper* are the paper's "
+        "values, and each of our cells of a model the paper has (rPRAE, PRAE) gives in brackets our mean minus the paper's "
+        "(percentage points for rates). The paper's Table VI is a real NAO's playback; ours is the proxy (see Protocol)."
+    )
 
 
 def _command(ctx: Context) -> str:
@@ -134,9 +171,11 @@ def _command(ctx: Context) -> str:
     folds = ",".join(str(k) for k in sorted({r.fold for r in ctx.runs}))
     embeddings = ",".join(dict.fromkeys(r.embeddings for r in ctx.runs if r.schedule == "alternate"))
     ablation = next((r.embeddings for r in ctx.runs if r.schedule == "joint"), "none")
+    seeds = ",".join(str(k) for k in sorted({r.seed for r in ctx.runs}))
+    report = "" if s.report == "report.md" else f" --report {s.report}"
     return (
         f"rprae reproduce --data {s.data} --out {s.out} --preset {s.preset} --folds {folds} "
-        f"--embeddings {embeddings} --ablation {ablation} --seed {s.seed} --jobs {ctx.jobs}"
+        f"--embeddings {embeddings} --ablation {ablation} --seeds {seeds} --jobs {ctx.jobs}{report}"
     )
 
 
@@ -156,8 +195,10 @@ def _protocol(ctx: Context) -> str:
 - Experiment 2 (Tables IV-VI): every description (5 x 5 x 5 synonym combinations) of every recording is encoded by the description encoder and generated by the action decoder from the recording's initial posture and image, split by how many of its words the fold held out.
   - Metric 1: DTW between the generated trajectory (all 10 joints, initial posture included) and the paired recording (same pattern, same session): Euclidean local cost, symmetric1 steps, no window, D(n, m); no resampling, no cropping to the moving arm (`rprae_rt.dtw.distance`).
   - Metric 2: speed success: at most 30 generated steps for a fast action, more than 30 for a slow one (the length includes the initial posture; generation stops at the first step whose stop probability is at least 0.5, or at 50 steps).
-  - Metric 3 is a proxy, not the paper's measure: the paper played the generated actions back on a real NAO (one trial per pattern) and counted the achieved tasks; we have no robot. Here a generated trajectory is achieved when its DTW-nearest recording among all 432 has the instructed motion, the arm on the side of the instructed color's cube, and the instructed speed. Caveat measured on the data: DTW warps time and hardly separates speeds: the mean DTW between recordings is {speeds["same pattern"]:.2f} for the same pattern in other sessions, {speeds["other speed"]:.2f} for the same verb and arm at the other speed, and {speeds["other"]:.2f} for another verb or arm. The proxy's speed part is therefore weak for trajectories far from every recording; Metric 2 is the reliable speed measure.
-- Departures from the paper: the decoders are unidirectional LSTMs (a biLSTM cannot generate step by step); the action decoder has an end-of-action output trained on the sequence mask; the binding loss is averaged over the batch, and pairs that share the action pattern and the description's groups are not treated as unpaired; the embeddings are GloVe 6B 50d or word vectors of a sentence encoder, not the paper's word2vec 300d (GoogleNews), which cannot be obtained here; the `{ctx.settings.preset}` preset{" is smaller than the paper's (see above)" if ctx.settings.preset != "paper" else " is the paper's"};{_noise(ctx)} one seed per fold."""
+  - Metric 3 is a proxy, not the paper's measure: the paper played the generated actions back on a real NAO (one trial per pattern) and counted a task achieved when the hand on the correct side moved in the correct direction (push/pull/slide) at an appropriate speed; we have no robot. Here a generated trajectory is achieved when its DTW-nearest recording among all 432 has the instructed verb and the arm on the side of the instructed color's cube, and its generated length gives the instructed speed (Metric 2's threshold). The speed is not read from the nearest recording because DTW warps time and hardly separates speeds: measured on the data, the mean DTW between recordings is {speeds["same pattern"]:.2f} for the same pattern in other sessions, {speeds["other speed"]:.2f} for the same verb and arm at the other speed, and {speeds["other"]:.2f} for another verb or arm.
+  - The still arm: in every recording only one arm moves; for each generated trajectory we measure the largest move of any joint of the other arm from its initial posture (the recordings: about 0.02).
+- Reenactment (the action autoencoder): every one of the 432 recordings is encoded by the action encoder and generated back by the action decoder from its own initial posture and image; read as the proxy reads it (verb and arm of the DTW-nearest recording, speed by length), with its DTW to the recording and the still arm.
+- Departures from the paper: the decoders are unidirectional LSTMs (a biLSTM cannot generate step by step); the action decoder has an end-of-action output trained on the sequence mask; the binding loss is averaged over the batch, and pairs that share the action pattern and the description's groups are not treated as unpaired; the embeddings are GloVe 6B 50d or word vectors of a sentence encoder, not the paper's word2vec 300d (GoogleNews), which cannot be obtained here; the end-of-action head reads the decoder's state detached, so that its loss trains only the head (`TrainConfig.detach_stop`; the paper does not say); the `{ctx.settings.preset}` preset{" is smaller than the paper's (see above)" if ctx.settings.preset != "paper" else " is the paper's"};{_noise(ctx)} {_over(ctx)}."""
 
 
 def _noise(ctx: Context) -> str:
@@ -191,36 +232,70 @@ def _recording_distances(data: Path) -> dict[str, float]:
 
 
 def _table3(ctx: Context) -> str:
+    e1 = paper.tables().experiment1
     rows = [
-        [_name(label, e), *(_percent(_values(ctx, label, e, lambda r, sp=split: r["summary"][sp]["experiment1"])) for split in ("train", "test"))]  # type: ignore[misc]
+        [_name(label, e), *(_percent(_values(ctx, label, e, lambda r, sp=split: r["summary"][sp]["experiment1"]), e1[split]) for split, _ in SPLITS)]  # type: ignore[misc]
         for label, e in _groups(ctx)
     ]
+    rows.append(["rPRAE, *paper*", *(f"{100 * e1[split]:.1f}" for split, _ in SPLITS)])
     return "## Table III: Experiment 1, action -> description success\n\n" + _table(["model", "training actions", "test actions"], rows)
 
 
-def _by_unseen(ctx: Context, title: str, key: str, fmt: Callable[[Seq[float]], str]) -> str:
-    return f"## {title}\n\n" + _by_unseen_tables(ctx, key, fmt)
+def _by_unseen(ctx: Context, title: str, key: str, fmt: Callable[..., str], paper_cell: PaperCell | None = None) -> str:
+    return f"## {title}\n\n" + _by_unseen_tables(ctx, key, fmt, paper_cell)
 
 
-def _by_unseen_tables(ctx: Context, key: str, fmt: Callable[[Seq[float]], str]) -> str:
-    """One table per action split of `key` (dtw, speed or proxy) by number of unseen words."""
-    out = []
-    for split, words in (("train", "training actions"), ("test", "test actions")):
-        rows = [
-            [_name(label, e), *(fmt(_values(ctx, label, e, lambda r, n=n: r["summary"][split][key][n])) for n in N_UNSEEN)]  # type: ignore[misc]
-            for label, e in _groups(ctx)
-        ]
-        out.append(f"{words}, by number of unseen words:\n\n" + _table(["model", "0", "1", "2", "3"], rows))
-    return "\n\n".join(out)
+def _by_unseen_tables(ctx: Context, key: str, fmt: Callable[..., str], paper_cell: PaperCell | None = None) -> str:
+    """One table per action split of `key` (a summary entry by number of unseen words), with the paper's rows."""
+    return "\n\n".join(
+        f"{words}, by number of unseen words:\n\n"
+        + _with_paper(ctx, N_UNSEEN, lambda r, n, sp=split: r["summary"][sp][key][n], fmt, paper_cell, split)  # type: ignore[misc]
+        for split, words in SPLITS
+    )
+
+
+def _with_paper(
+    ctx: Context, columns: Seq[str], pick: Callable[[Result, str], float], fmt: Callable[..., str], paper_cell: PaperCell | None, split: str
+) -> str:
+    """Our rows (a cell per column, Δ to the paper's same model where it has one), then the paper's rows."""
+    def ref(label: str, c: str) -> float | None:
+        cell = paper_cell(split, label, c) if paper_cell else None
+        return None if cell is None else cell[1]
+
+    rows = [
+        [_name(label, e), *(fmt(_values(ctx, label, e, lambda r, c=c: pick(r, c)), ref(label, c)) for c in columns)]  # type: ignore[misc]
+        for label, e in _groups(ctx)
+    ]
+    if paper_cell is not None:
+        for label in dict.fromkeys(label for label, _ in _groups(ctx)):
+            cells = [paper_cell(split, label, c) for c in columns]
+            if all(cells):
+                rows.append([f"{LABELS[label]}, *paper*", *(c[0] for c in cells if c)])
+    return _table(["model", *columns], rows)
 
 
 def _table6(ctx: Context) -> str:
-    rows = [[_name(label, e), *(_percent(_values(ctx, label, e, lambda r, p=p: r["test_by_parts_of_speech"][p])) for p in PARTS)] for label, e in _groups(ctx)]  # type: ignore[misc]
+    columns = paper.tables().columns
+    tables = "\n\n".join(
+        f"{words}, by which parts of speech were unseen:\n\n"
+        + _with_paper(ctx, columns, lambda r, c, sp=split: r["by_parts_of_speech"][sp][c], _percent, _paper_achievement, split)  # type: ignore[misc]
+        for split, words in SPLITS
+    )
+    return "## Table VI: task achievement, the proxy (Metric 3)\n\n" + tables + "\n\n" + _by_unseen_tables(ctx, "proxy", _percent)
+
+
+def _reenactment(ctx: Context) -> str:
+    rows = []
+    for label, e in _groups(ctx):
+        def cell(key: str, fmt: Callable[..., str], label: str = label, e: str = e) -> str:
+            return fmt(_values(ctx, label, e, lambda r: r["reenact"][key]))
+
+        rows.append([_name(label, e), cell("movement", _percent), cell("speed", _percent), cell("dtw", _number), cell("still", _number)])
     return (
-        "## Table VI: task achievement, the proxy (Metric 3)\n\nTest actions, by which parts of speech were unseen:\n\n"
-        + _table(["model", *PARTS], rows)
-        + "\n\n"
-        + _by_unseen_tables(ctx, "proxy", _percent)
+        "## Reenactment: the action autoencoder on all 432 recordings\n\n"
+        "Each recording encoded and generated back from its own initial posture and image (the paper reports no such table; "
+        "two recordings of the same movement are about 1.2 apart in DTW):\n\n"
+        + _table(["model", "verb and arm right", "speed right", "DTW to the recording", "still arm"], rows)
     )
 
 
@@ -247,7 +322,6 @@ def winner(runs: Seq[RunSpec], results: dict[str, Result]) -> str | None:
 
 
 def _per_word(ctx: Context) -> str:
-    groups = _groups(ctx)
     words: dict[str, int] = {}
     for r in ctx.runs:
         if r.name in ctx.results:
@@ -256,65 +330,106 @@ def _per_word(ctx: Context) -> str:
     rows = []
     for w, fold in sorted(words.items(), key=lambda x: (x[1], x[0])):
         cells = []
-        for label, e in groups:
-            run = next((r for r in ctx.runs if (r.label, r.embeddings, r.fold) == (label, e, fold) and r.name in ctx.results), None)
-            cell = ctx.results[run.name]["test_by_unseen_word"][w] if run else None
-            cells.append(f"{100 * cell['speed']:.0f} / {100 * cell['proxy']:.0f}" if cell else "–")
+        for label, e in _groups(ctx):
+            found = [ctx.results[r.name]["test_by_unseen_word"][w] for r in ctx.runs if (r.label, r.embeddings, r.fold) == (label, e, fold) and r.name in ctx.results]
+            speed, proxy = (float(np.mean([c[k] for c in found])) for k in ("speed", "proxy")) if found else (float("nan"),) * 2
+            cells.append(f"{100 * speed:.0f} / {100 * proxy:.0f}" if found else "–")
         rows.append([w, str(fold), *cells])
-    header = ["held-out word", "fold", *(_name(label, e) for label, e in groups)]
-    return "## Per held-out word\n\nSpeed success / proxy (%) on test actions over the descriptions that contain the word, from the fold that held it out:\n\n" + _table(header, rows)
+    header = ["held-out word", "fold", *(_name(label, e) for label, e in _groups(ctx))]
+    return (
+        "## Per held-out word\n\nSpeed success / proxy (%) on test actions over the descriptions that contain the word, "
+        f"from the fold that held it out (mean over seeds where there are several):\n\n" + _table(header, rows)
+    )
 
 
 def _grounding(ctx: Context) -> str:
-    """Each held-out word's nearest trained word (cosine) before and after rPRAE's retrofitting, from its fold's checkpoint."""
-    from rprae_train import checkpoint
-    from rprae_train.figures import unit_rows
-    from rprae_train.synonyms import TOKENS, WORDS, group_of, word_set
+    """Each held-out word's nearest trained word (cosine) before and after rPRAE's retrofitting, from its run's evaluation."""
+    from rprae_train.synonyms import group_of
 
     rows = []
     for r in ctx.runs:
         if r.label != "rprae" or r.name not in ctx.results:
             continue
-        model, _ = checkpoint.load_model(ctx.settings.folder(r) / "checkpoint.pt")
-        held = word_set(r.fold)
-        trained = [TOKENS.index(w) for w in WORDS if w not in held]
-        tables = [unit_rows(model.token_vectors.numpy()), unit_rows(model.token_table().detach().numpy())]
-        for w in sorted(held):
-            cells = []
-            for t in tables:
-                sims = t[trained] @ t[TOKENS.index(w)]
-                near = TOKENS[trained[int(sims.argmax())]]
-                cells.append(f"{near} ({sims.max():.2f}){'' if group_of(near) == group_of(w) else ' ✗'}")
-            rows.append([w, group_of(w), r.embeddings, str(r.fold), *cells])
-    right = [sum("✗" not in row[4 + k] for row in rows) for k in (0, 1)]
+        for g in ctx.results[r.name]["grounding"]:
+            cells = [f"{g[k]['nearest']} ({g[k]['cosine']:.2f}){'' if group_of(g[k]['nearest']) == g['group'] else ' ✗'}" for k in ("pretrained", "retrofitted")]
+            rows.append([g["word"], g["group"], r.embeddings, str(r.fold), str(r.seed), *cells])
+    right = [sum("✗" not in row[5 + k] for row in rows) for k in (0, 1)]
     return (
         "## How the held-out words were read\n\n"
         "The nearest trained word (cosine) of each held-out word in the pre-trained space and after rPRAE's retrofit layer "
         "(✗: another synonym group). An unseen word can only be acted right when its vector lands among its synonyms' vectors. "
         f"Right group: {right[0]} of {len(rows)} pre-trained, {right[1]} of {len(rows)} retrofitted.\n\n"
-        + _table(["word", "group", "embeddings", "fold", "nearest pre-trained", "nearest retrofitted"], rows)
+        + _table(["word", "group", "embeddings", "fold", "seed", "nearest pre-trained", "nearest retrofitted"], rows)
     )
 
 
 def _targets(ctx: Context) -> str:
+    """The action-fidelity issue's targets, judged on rPRAE's means over folds (and seeds) for each embeddings."""
+    t = paper.tables()
     lines = []
-    for e in dict.fromkeys(r.embeddings for r in ctx.runs):
-        def mean(label: str, pick: Callable[[Result], float], e: str = e) -> float:
+    for e in dict.fromkeys(r.embeddings for r in ctx.runs if r.label == "rprae"):
+        def mean(pick: Callable[[Result], float], label: str = "rprae", e: str = e) -> float:
             return _stats(_values(ctx, label, e, pick))[0]
 
-        e1 = mean("rprae", lambda r: r["summary"]["test"]["experiment1"])
-        sp3 = mean("rprae", lambda r: r["summary"]["test"]["speed"]["3"])
-        rp = [mean("rprae", lambda r, n=n: r["summary"]["test"]["proxy"][n]) for n in N_UNSEEN[1:]]  # type: ignore[misc]
-        pp = [mean("prae", lambda r, n=n: r["summary"]["test"]["proxy"][n]) for n in N_UNSEEN[1:]]  # type: ignore[misc]
-        proxy_ok = all(a >= b for a, b in zip(rp, pp)) and rp[-1] > pp[-1]
-        lines += [
-            f"- `{e}`: Experiment 1 on test actions at least 98%: {_met(e1 >= 0.98)} ({100 * e1:.1f}%).",
-            f"- `{e}`: Metric 2 at least 93% with 3 unseen words: {_met(sp3 >= 0.93)} ({100 * sp3:.1f}%).",
-            f"- `{e}`: rPRAE's proxy at or above PRAE's with 1, 2, 3 unseen words and above it with 3: {_met(proxy_ok)} "
-            f"(rPRAE {' / '.join(f'{100 * v:.1f}' for v in rp)} vs PRAE {' / '.join(f'{100 * v:.1f}' for v in pp)}%).",
+        re = {k: mean(lambda r, k=k: r["reenact"][k]) for k in ("movement", "speed", "dtw")}  # type: ignore[misc]
+        ok = re["movement"] >= 0.995 and re["speed"] >= 1.0 and re["dtw"] <= 3.0
+        lines.append(
+            f"- `{e}`: reenactment of all 432 recordings, verb and arm right at least 99.5%, speed 100%, DTW at most 3: {_met(ok)} "
+            f"({100 * re['movement']:.1f}%, {100 * re['speed']:.1f}%, {re['dtw']:.2f})."
+        )
+        for split, words in SPLITS:
+            dtw = mean(lambda r, sp=split: r["summary"][sp]["dtw"]["0"])  # type: ignore[misc]
+            proxy = mean(lambda r, sp=split: r["summary"][sp]["proxy"]["0"])  # type: ignore[misc]
+            dtw_max = t.dtw[split]["rprae"]["0"][0]
+            proxy_min = 0.99 if split == "train" else t.achievement[split]["rprae"]["none"]
+            lines.append(
+                f"- `{e}`: seen words, {words}: DTW at most {dtw_max:.2f} (the paper's rPRAE) and the proxy at least {100 * proxy_min:.1f}%: "
+                f"{_met(dtw <= dtw_max and proxy >= proxy_min)} (DTW {dtw:.2f}, proxy {100 * proxy:.1f}%)."
+            )
+        cells: list[tuple[str, float, float, bool]] = []  # (what, ours, bound, lower is better)
+        for split, words in SPLITS:
+            for n in N_UNSEEN[1:]:
+                cells.append((f"DTW {words} {n} unseen", mean(lambda r, sp=split, n=n: r["summary"][sp]["dtw"][n]), t.dtw[split]["rprae"][n][0], True))  # type: ignore[misc]
+        lines.append(_bound_line(e, "with unseen words, DTW at or below the paper's rPRAE in every cell of Table IV", cells, _number_text))
+        cells = [
+            (f"{words} {n} unseen", mean(lambda r, sp=split, n=n: r["summary"][sp]["speed"][n]), t.speed[split]["rprae"][n], False)  # type: ignore[misc]
+            for split, words in SPLITS
+            for n in N_UNSEEN[1:]
         ]
-    lines.append("- rPRAE's DTW no worse than the paper's rPRAE in every cell with unseen words: not judged (the paper's values are not available, see above).")
-    return "## Targets (test actions, means over folds)\n\n" + "\n".join(lines)
+        lines.append(_bound_line(e, "speed success at or above Table V's rPRAE in every cell with unseen words", cells, _percent_text))
+        cells = [
+            (f"{words} {c}", mean(lambda r, sp=split, c=c: r["by_parts_of_speech"][sp][c]), t.achievement[split]["rprae"][c], False)  # type: ignore[misc]
+            for split, words in SPLITS
+            for c in t.columns
+        ]
+        lines.append(_bound_line(e, "the proxy at or above Table VI's rPRAE (the robot) in every column", cells, _percent_text))
+        e1 = mean(lambda r: r["summary"]["test"]["experiment1"])
+        lines.append(f"- `{e}`: Experiment 1 on test actions at least {100 * t.experiment1['test']:.2f}%: {_met(e1 >= t.experiment1['test'])} ({100 * e1:.1f}%).")
+        if any(r.label == "prae" and r.embeddings == e for r in ctx.runs):
+            cells = [
+                (f"{words} {c}", mean(lambda r, sp=split, c=c: r["by_parts_of_speech"][sp][c]), mean(lambda r, sp=split, c=c: r["by_parts_of_speech"][sp][c], "prae"), False)  # type: ignore[misc]
+                for split, words in SPLITS
+                for c in t.columns[1:]
+            ]
+            lines.append(_bound_line(e, "rPRAE's proxy at or above PRAE's in every unseen-word column of Table VI", cells, _percent_text))
+    return "## Targets (means over the runs; the bounds are the paper's rPRAE unless said)\n\n" + "\n".join(lines)
+
+
+def _bound_line(e: str, what: str, cells: list[tuple[str, float, float, bool]], text: Callable[[float], str]) -> str:
+    """A target over many cells: met when every cell is within its bound; else the cells that are not."""
+    missed = [(name, ours, bound) for name, ours, bound, lower in cells if not (ours <= bound if lower else ours >= bound) or ours != ours]
+    if not missed:
+        return f"- `{e}`: {what}: {_met(True)} (all {len(cells)} cells)."
+    listed = "; ".join(f"{name} {text(ours)} vs {text(bound)}" for name, ours, bound in missed)
+    return f"- `{e}`: {what}: {_met(False)} ({len(cells) - len(missed)} of {len(cells)} cells; missed: {listed})."
+
+
+def _number_text(v: float) -> str:
+    return f"{v:.2f}"
+
+
+def _percent_text(v: float) -> str:
+    return f"{100 * v:.1f}%"
 
 
 def _met(ok: bool) -> str:

@@ -1,12 +1,12 @@
 """`rprae reproduce`: every model on every fold, trained in parallel processes, evaluated, reported.
 
-The plan is a list of runs (model, schedule, embeddings, fold). Each run is a
+The plan is a list of runs (model, schedule, embeddings, fold, seed). Each run is a
 folder ``OUT/runs/<name>/`` holding what `rprae train` writes (checkpoint.pt,
 log.jsonl) and ``evaluation.json`` (`evaluate.checkpoint_report`). A run whose
 evaluation exists is done; any other is resumed from its checkpoint, so an
 interrupted reproduction continues where it stopped. Runs are single-threaded
-processes, `jobs` at a time: on this 2-core machine two such processes ran at
-full speed each (docs/benchmarks.md), which beats one process on two threads.
+processes, `jobs` at a time: two such processes on two cores ran at full speed
+each (docs/benchmarks.md), which beats one process on two threads.
 """
 
 from __future__ import annotations
@@ -33,6 +33,7 @@ class RunSpec:
     schedule: Schedule
     embeddings: str
     fold: int
+    seed: int = 0
 
     @property
     def label(self) -> str:
@@ -41,7 +42,7 @@ class RunSpec:
 
     @property
     def name(self) -> str:
-        return f"{self.label}-{self.embeddings}-fold{self.fold}"
+        return f"{self.label}-{self.embeddings}-fold{self.fold}-seed{self.seed}"
 
 
 @dataclass(frozen=True)
@@ -49,17 +50,19 @@ class Settings:
     data: Path
     out: Path
     preset: str = "cpu"
-    seed: int = 0
+    report: str = "report.md"  # the report's file name in `out`
 
     def folder(self, spec: RunSpec) -> Path:
         return self.out / "runs" / spec.name
 
 
-def plan(embeddings: Seq[str] = EMBEDDINGS, folds: Seq[int] = FOLDS, ablation: str | None = EMBEDDINGS[0]) -> list[RunSpec]:
-    """rPRAE and PRAE for every embeddings and fold, and the joint-schedule ablation with `ablation`'s embeddings."""
-    runs = [RunSpec(m, "alternate", e, k) for k in folds for e in embeddings for m in ("rprae", "prae")]
-    if ablation is not None:
-        runs += [RunSpec("rprae", "joint", ablation, k) for k in folds]
+def plan(embeddings: Seq[str] = EMBEDDINGS, folds: Seq[int] = FOLDS, ablation: str | None = EMBEDDINGS[0], seeds: Seq[int] = (0,)) -> list[RunSpec]:
+    """For every seed: rPRAE and PRAE for every embeddings and fold, and the joint-schedule ablation with `ablation`'s embeddings."""
+    runs = []
+    for seed in seeds:
+        runs += [RunSpec(m, "alternate", e, k, seed) for k in folds for e in embeddings for m in ("rprae", "prae")]
+        if ablation is not None:
+            runs += [RunSpec("rprae", "joint", ablation, k, seed) for k in folds]
     return runs
 
 
@@ -75,7 +78,7 @@ def execute(spec: RunSpec, settings: Settings) -> dict[str, Any]:
     sequences = data.load(settings.data)
     emb = embeddings.load(spec.embeddings)
     preset = config.preset(settings.preset, model=spec.model, embed_dim=emb.dim, schedule=spec.schedule)
-    ckpt = train.train(train.Run(spec.model, preset, spec.fold, settings.seed, emb), sequences, folder, resume=True, progress=False)
+    ckpt = train.train(train.Run(spec.model, preset, spec.fold, spec.seed, emb), sequences, folder, resume=True, progress=False)
     result = evaluate.checkpoint_report(ckpt, sequences)
     result["name"] = spec.name
     result["label"] = spec.label
@@ -130,7 +133,7 @@ def reproduce(settings: Settings, runs: list[RunSpec], jobs: int, *, progress: b
     results = run_all(runs, settings, jobs, progress=progress)
     figure_paths = figures.draw(settings, runs)
     context = report.Context(settings, runs, results, figure_paths, jobs, time.perf_counter() - start)
-    path = settings.out / "report.md"
+    path = settings.out / settings.report
     _write_text(path, report.render(context))
     return path
 

@@ -115,17 +115,18 @@ class Trainer:
         self.model.train()
         with record_function("batch"):
             batch = self.data.batch(self.sample())
-        out = losses.compute(self.model, batch, action=ae, noise=self.noise_sample())
+        out = losses.compute(self.model, batch, action=ae, noise=self.noise_sample(), weights=self.cfg.loss_weights, detach_stop=self.cfg.detach_stop)
         self.opt_ae.zero_grad(set_to_none=True)
         if self.opt_rf is not None:
             self.opt_rf.zero_grad(set_to_none=True)
         with record_function("backward"):
             torch.autograd.backward(out["total"])
         with record_function("optimizer"):
-            if ae:
-                self.opt_ae.step()
-            if rf and self.opt_rf is not None:
-                self.opt_rf.step()
+            for updated, opt in ((ae, self.opt_ae), (rf, self.opt_rf)):
+                if updated and opt is not None:
+                    if self.cfg.grad_clip > 0:
+                        torch.nn.utils.clip_grad_norm_([p for g in opt.param_groups for p in g["params"]], self.cfg.grad_clip)
+                    opt.step()
         self.iteration += 1
         return {k: float(v.detach()) for k, v in out.items()}
 
@@ -202,8 +203,6 @@ def train(run: Run, sequences: list[Sequence], out: Path, *, resume: bool = Fals
                 os.fsync(f.fileno())
                 checkpoint.save(ckpt, trainer.state())
     bar.close()
-    if not ckpt.exists():  # zero iterations requested
-        checkpoint.save(ckpt, trainer.state())
     return ckpt
 
 

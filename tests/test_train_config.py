@@ -1,0 +1,67 @@
+"""rprae_train.config: loss weights, the stop head's gradient, and configs written before a field existed."""
+
+from __future__ import annotations
+
+import pytest
+
+from rprae_train import config
+from rprae_train.config import LossWeights, TrainConfig
+
+
+def test_every_preset_trains_the_stop_head_detached_with_unit_weights_and_clipped_gradients():
+    for name, p in config.PRESETS.items():
+        assert p.train.detach_stop and p.train.loss_weights == LossWeights() and p.train.grad_clip == 1.0, name
+    with pytest.raises(ValueError, match="grad_clip must be a finite number >= 0"):
+        TrainConfig(grad_clip=-1.0)
+
+
+def test_loss_weights_parse_from_the_command_line_form():
+    assert LossWeights.parse("stop=0.1") == LossWeights(stop=0.1)
+    assert LossWeights.parse(" action=2, binding=0 ") == LossWeights(action=2.0, binding=0.0)
+    with pytest.raises(ValueError, match="TERM among description, action, stop, binding, got 'joints=2'"):
+        LossWeights.parse("joints=2")
+    with pytest.raises(ValueError, match="got 'stop'"):
+        LossWeights.parse("stop")
+    with pytest.raises(ValueError, match="loss weight 'stop' must be a number, got 'x'"):
+        LossWeights.parse("stop=x")
+    for bad in ("stop=-1", "stop=inf", "stop=nan"):
+        with pytest.raises(ValueError, match="loss weight 'stop' must be a finite number >= 0"):
+            LossWeights.parse(bad)
+
+
+def test_a_config_round_trips_and_an_older_one_reads_as_it_was_trained():
+    cfg = TrainConfig(loss_weights=LossWeights(stop=0.1), detach_stop=False)
+    assert TrainConfig.from_dict(cfg.to_dict()) == cfg
+    older = TrainConfig().to_dict()
+    del older["loss_weights"], older["detach_stop"], older["grad_clip"]
+    assert TrainConfig.from_dict(older) == TrainConfig(detach_stop=False, grad_clip=0.0)  # as it was trained then
+
+
+def test_the_cli_sets_weights_and_the_stop_gradient_of_a_run(tmp_path):
+    import fake_nao
+    from rprae_rt import cli
+    from rprae_train import checkpoint
+
+    root = fake_nao.write(tmp_path / "nao", patterns=(0, 1, 3, 2, 40))
+    emb = fake_nao.write_embeddings(tmp_path / "emb.txt")
+    args = ["train", "--data", str(root), "--fold", "3", "--preset", "tiny", "--embeddings", str(emb), "--iterations", "1", "--quiet"]
+    assert cli.main([*args, "--out", str(tmp_path / "a"), "--loss-weights", "stop=0.1", "--stop-gradient", "shared"]) == 0
+    stored = TrainConfig.from_dict(checkpoint.read(tmp_path / "a" / "checkpoint.pt")["train_config"])
+    assert stored.loss_weights == LossWeights(stop=0.1) and not stored.detach_stop
+    assert cli.main([*args, "--out", str(tmp_path / "b"), "--loss-weights", "stop=-1"]) == 2
+
+
+@pytest.mark.parametrize("field", ["iterations", "batch", "n_ch", "checkpoint_every", "threads"])
+def test_counts_below_one_are_refused(field):
+    with pytest.raises(ValueError, match=f"{field} must be at least 1, got 0"):
+        TrainConfig(**{field: 0})
+
+
+def test_the_train_command_refuses_counts_below_one(tmp_path, capsys):
+    from rprae_rt import cli
+
+    for flag in ("--iterations", "--threads", "--checkpoint-every"):
+        with pytest.raises(SystemExit) as exit_:
+            cli.main(["train", "--fold", "1", "--out", str(tmp_path), flag, "0"])
+        assert exit_.value.code == 2 and f"argument {flag}: must be a positive integer, got 0" in capsys.readouterr().err
+
