@@ -66,8 +66,8 @@ def main() -> None:
     torch.set_num_threads(1)
     net, _ = checkpoint.load_model(args.checkpoint)
     ids = torch.tensor([[TOKENS.index(w) for w in COMMAND.split()]])
-    start = torch.from_numpy(np.asarray(model.bundle.manifest["initial_posture"], np.float32))[None]
-    image = torch.from_numpy(np.asarray(model.bundle.manifest["scenes"]["red,yellow"], np.float32))[None]
+    start = torch.from_numpy(np.asarray(model.manifest.initial_posture, np.float32))[None]
+    image = torch.from_numpy(np.asarray(model.manifest.scenes["red,yellow"], np.float32))[None]
 
     def torch_act() -> None:
         with torch.no_grad():

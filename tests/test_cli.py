@@ -60,3 +60,66 @@ def test_describe_names_a_missing_or_unreadable_file(tmp_path):
     (tmp_path / "bad.txt").write_text("1 2\n3\n")
     res = rprae("describe", str(tmp_path / "bad.txt"))
     assert res.returncode == 2 and "not a T x 10 trajectory" in res.stderr
+
+
+def one_line_error(res: subprocess.CompletedProcess[str], message: str) -> None:
+    assert res.returncode != 0 and "Traceback" not in res.stderr, res.stderr
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("rprae: error: "), res.stderr
+    assert re.search(message, lines[0]), lines[0]
+
+
+def test_dtw_needs_two_recordings_and_names_a_bad_file(tmp_path):
+    session = tmp_path / "behavior_train" / "171107"
+    session.mkdir(parents=True)
+    (session / "target000000.txt").write_text(" ".join(["0.1"] * 10) + "\n")
+    one_line_error(rprae("dtw", "--data", str(tmp_path)), "behavior_test is missing: the PRAE layout has behavior_train/ and behavior_test/")
+    (tmp_path / "behavior_test").mkdir()
+    one_line_error(rprae("dtw", "--data", str(tmp_path)), "rprae dtw compares recordings with each other: .* has 1")
+    (session / "target000001.txt").write_text("")
+    one_line_error(rprae("dtw", "--data", str(tmp_path)), "target000001.txt: must be a T x 10 matrix")
+
+
+@pytest.mark.nao
+def test_act_plot_must_name_a_png_file(tiny_bundle, tmp_path):
+    bundle = str(tiny_bundle[1])
+    one_line_error(rprae("act", "push red fast", "--bundle", bundle, "--plot", str(tmp_path)), "is a folder; give the PNG file to write")
+    one_line_error(rprae("act", "push red fast", "--bundle", bundle, "--plot", str(tmp_path / "a.jpg")), "must end in .png")
+    one_line_error(rprae("act", "push red fast", "--bundle", bundle, "--plot", str(tmp_path / "no" / "a.png")), "no folder")
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.nao
+def test_errors_from_onnxruntime_are_one_line(tiny_bundle, tmp_path):
+    import json
+    import shutil
+
+    from rprae_rt import bundle as bundle_files
+
+    broken = tmp_path / "broken"
+    shutil.copytree(tiny_bundle[1], broken)
+    (broken / "retrofit.onnx").write_bytes(b"not an onnx graph")
+    manifest = json.loads((broken / "manifest.json").read_text())
+    manifest["files"]["retrofit.onnx"] = bundle_files.sha256(broken / "retrofit.onnx")
+    (broken / "manifest.json").write_text(json.dumps(manifest))
+    one_line_error(rprae("act", "push red fast", "--bundle", str(broken)), "rprae: error: .*(Protobuf|protobuf|ONNX|onnx)")
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["train", "--fold", "1", "--out", "OUT"],
+        ["evaluate", "--checkpoint", "OUT/checkpoint.pt"],
+        ["reproduce", "--out", "OUT", "--folds", "1"],
+    ],
+)
+def test_training_commands_without_torch_say_how_to_install_it(tmp_path, args):
+    argv = [a.replace("OUT", str(tmp_path)) for a in args]
+    code = f"""
+import sys
+sys.modules["torch"] = None
+from rprae_rt.cli import main
+sys.exit(main({argv!r}))
+"""
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    one_line_error(res, r"needs the training tools \(torch is missing\): pip install 'rprae\[train\]'")

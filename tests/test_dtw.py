@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import signal
 import threading
 import time
 
@@ -210,5 +211,45 @@ class TestBadInput:
 
 def test_a_path_too_large_to_allocate_is_a_memory_error_not_a_crash():
     long = np.zeros((200_000, 1))
-    with pytest.raises(MemoryError, match="warping path of a 200000 x 200000 pair needs 40000400001 values"):
+    with pytest.raises(MemoryError, match="warping path of a 200000 x 200000 pair needs 40000000001 values"):
         dtw.distance(long, long, return_path=True)
+
+
+def test_a_windowed_path_needs_memory_for_the_band_only():
+    long = np.zeros((200_000, 1))  # without the window: 4e10 cells, a MemoryError (above)
+    dist, path = dtw.distance(long, long + 1.0, window=3, return_path=True)
+    assert dist == 200_000.0
+    assert path.shape == (200_000, 2) and (path[:, 0] == path[:, 1]).all()
+
+
+def test_a_window_longer_than_any_trajectory_is_no_window():
+    x, y = walk(20), walk(30)
+    for w in (2**62, 2**64, 10**30):
+        assert dtw.distance(x, y, window=w) == dtw.distance(x, y)
+        assert dtw.matrix([x], [y], window=w)[0, 0] == dtw.distance(x, y)
+
+
+@pytest.mark.parametrize("dtype, big", [(np.float64, 1e200), (np.float32, 1e30)])
+def test_costs_that_overflow_name_the_pair(dtype, big):
+    x = np.array([[big, -big]], dtype)
+    y = -x
+    message = "overflows " + ("f64" if dtype == np.float64 else "f32")
+    with pytest.raises(ValueError, match=f"x and y: their DTW cost {message}"):
+        dtw.distance(x, y)
+    with pytest.raises(ValueError, match=f"x and y: their DTW cost {message}"):
+        dtw.distance(x, y, return_path=True)
+    with pytest.raises(ValueError, match=rf"xs\[1\] and ys\[1\]: their DTW cost {message}"):
+        dtw.pairs([y, x], [y, y])
+    with pytest.raises(ValueError, match=rf"xs\[0\] and xs\[1\]: their DTW cost {message}"):
+        dtw.matrix([y, x])
+
+
+def test_ctrl_c_interrupts_a_long_batched_call():
+    xs = [walk(2000, 10) for _ in range(64)]  # 8e9 cells: over ten seconds on two cores
+    timer = threading.Timer(0.3, signal.raise_signal, (signal.SIGINT,))
+    start = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        dtw.matrix(xs)
+    assert time.perf_counter() - start < 1.3, "the interrupt waited for the whole matrix"  # 0.35-0.45 s measured
+    assert dtw.matrix(xs[:2]).shape == (2, 2), "a call after the interrupt works"

@@ -61,11 +61,11 @@ def test_parity_with_pytorch_on_all_nao_sequences(tiny_bundle, nao_data):
 def test_manifest_lists_every_file_with_its_checksum(tiny_bundle):
     _, bundle = tiny_bundle
     manifest = json.loads((bundle / "manifest.json").read_text())
-    assert manifest["format_version"] == 1 and manifest["opset"] == 17
+    assert manifest["format_version"] == 2 and manifest["opset"] == 17
     assert set(manifest["files"]) == {p.name for p in bundle.iterdir()} - {"manifest.json"}
     assert manifest["words"][:40] == [w for ws in GROUPS.values() for w in ws] and len(manifest["words"]) == 340
     assert set(manifest["scenes"]) == {"red,yellow", "green,red", "yellow,green", "yellow,red", "red,green", "green,yellow"}
-    assert manifest["training"]["fold"] == 2 and manifest["words_per_command"] == 3
+    assert manifest["training"]["fold"] == 2 and list(manifest["parts_of_speech"]) == ["verb", "adjective", "adverb"]
     assert "shove" not in manifest["trained_words"] and "push" in manifest["trained_words"]
 
 

@@ -61,9 +61,27 @@ def test_movement_labels():
 def test_malformed_file_names_the_file(tmp_path):
     session = tmp_path / "behavior_train" / "171107"
     session.mkdir(parents=True)
-    (session / "target000000.txt").write_text("0.1 0.2\n0.3 nan\n")
+    (session / "target000000.txt").write_text("0.1 " * 9 + "0.2\n" + "0.3 " * 9 + "nan\n")
     with pytest.raises(ValueError, match="target000000.txt: contains NaN"):
         nao.behaviors(tmp_path)
     (session / "target000000.txt").write_text("0.1 0.2\n0.3\n")
     with pytest.raises(ValueError, match="target000000.txt: not a numeric matrix"):
+        nao.behaviors(tmp_path)
+
+
+@pytest.mark.parametrize(
+    "name, text, message",
+    [
+        ("target000001.txt", "", "target000001.txt: must be a T x 10 matrix of joint angles with T >= 1, got 0 x"),
+        ("target000001.txt", "0.1 0.2 0.3\n", "target000001.txt: must be a T x 10 matrix .* got 1 x 3"),
+        ("targetX.txt", "0.1 " * 10, "targetX.txt: not a recording's name: target<pattern>.txt with pattern 0..71"),
+        ("target000099.txt", "0.1 " * 10, "target000099.txt: not a recording's name"),
+    ],
+)
+def test_a_file_that_is_not_a_recording_is_named(tmp_path, name, text, message):
+    session = tmp_path / "behavior_train" / "171107"
+    session.mkdir(parents=True)
+    (tmp_path / "behavior_test").mkdir()
+    (session / name).write_text(text)
+    with pytest.raises(ValueError, match=message):
         nao.behaviors(tmp_path)

@@ -17,13 +17,13 @@ from rprae_rt import default, nao
 def test_the_default_bundle_ships_checked_and_small():
     b = bundle_files.read(rprae_rt.DEFAULT_BUNDLE)  # every sha256 checked
     assert sum(f.stat().st_size for f in b.path.iterdir()) <= 10 * 1024 * 1024
-    training = b.manifest["training"]
+    training = b.manifest.training
     assert (training["fold"], training["actions"], training["preset"], training["model"]) == (0, "all", "cpu", "rprae")
-    assert sorted(b.manifest["trained_words"]) == sorted(w for w in b.manifest["groups"])  # every word trained on
+    assert sorted(b.manifest.trained_words) == sorted(w for w in b.manifest.groups)  # every word trained on
 
 
 def test_the_manifest_carries_the_bundles_own_evaluation():
-    evaluation = bundle_files.read(rprae_rt.DEFAULT_BUNDLE).manifest["evaluation"]
+    evaluation = bundle_files.read(rprae_rt.DEFAULT_BUNDLE).manifest.evaluation
     assert evaluation["fold"] == 0 and evaluation["actions_trained_on"] == "all"
     for split in ("train", "test"):
         row = evaluation["summary"][split]
@@ -40,10 +40,15 @@ def test_act_works_right_after_install():
 
 def test_a_command_with_words_never_paired_with_actions_is_grounded():
     a = rprae_rt.act("thrust cardinal swiftly", scene=("red", "green"))
-    trained = set(default.model().bundle.manifest["trained_words"])
+    trained = set(default.model().manifest.trained_words)
     assert [g.word for g in a.grounding] == ["thrust", "cardinal", "swiftly"] and all(g.nearest in trained for g in a.grounding)
-    unknown = rprae_rt.act("shove crimson hastily", scene=("red", "green"))  # outside Table I, in the embeddings table
-    assert all(g.nearest in trained and -1.0 <= g.similarity <= 1.0 for g in unknown.grounding)
+    unknown = rprae_rt.act("shove crimson swiftly", scene=("red", "green"))  # crimson: outside Table I, in the embeddings table
+    assert [default.model().manifest.groups[g.nearest] for g in unknown.grounding] == ["push", "red", "fast"]
+
+
+def test_a_word_that_reads_as_another_part_of_speech_is_refused():
+    with pytest.raises(ValueError, match="'hastily' is in the adverb slot but reads as the adjective 'red' .its nearest trained word is 'flaming'."):
+        rprae_rt.act("shove crimson hastily", scene=("red", "green"))
 
 
 VERBS, SPEEDS = ("push", "pull", "slide"), ("slowly", "fast")
@@ -79,7 +84,7 @@ def test_every_seen_word_command_moves_the_right_arm_the_right_way_at_the_right_
 
 
 def test_describe_of_act_names_the_commands_groups():
-    groups = default.model().bundle.manifest["groups"]
+    groups = default.model().manifest.groups
     commands = list(seen_word_commands())
     named = [
         [groups.get(w) for w in rprae_rt.describe(rprae_rt.act(text, scene=scene).joints, scene=scene).split()] == text.split()

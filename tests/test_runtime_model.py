@@ -25,25 +25,26 @@ def model(tiny_bundle):
 def test_act_returns_a_trajectory_from_the_initial_posture(model):
     a = model.act("push red fast")
     assert a.joints.dtype == np.float32 and a.joints.shape == (a.steps, 10) and 2 <= a.steps <= 50
-    np.testing.assert_allclose(a.joints[0], model.bundle.manifest["initial_posture"], rtol=1e-6)
+    np.testing.assert_allclose(a.joints[0], model.manifest.initial_posture, rtol=1e-6)
     assert a.words == ("push", "red", "fast")
     assert [g.word for g in a.grounding] == ["push", "red", "fast"]
     assert a.grounding[0].nearest == "push" and a.grounding[0].similarity == pytest.approx(1.0, abs=1e-5)
 
 
 def test_unseen_words_are_grounded_on_trained_words(model):
-    a = model.act("shove reddish speedily", scene=("red", "green"))  # fold 2 held these out
-    trained = set(model.bundle.manifest["trained_words"])
-    assert all(g.nearest in trained and g.nearest != g.word for g in a.grounding)
+    grounding = model.ground("shove reddish speedily")  # fold 2 held these out
+    trained = set(model.manifest.trained_words)
+    assert [g.word for g in grounding] == ["shove", "reddish", "speedily"]
+    assert all(g.nearest in trained and g.nearest != g.word for g in grounding)
 
 
 def test_describe_gives_words_of_the_vocabulary(model):
     text = model.describe(model.act("pull yellow slowly").joints)
-    assert all(w in model.bundle.manifest["tokens"] for w in text.split())
+    assert all(w in model.manifest.tokens for w in text.split())
 
 
 def test_scene_as_image_features(model):
-    features = np.asarray(model.bundle.manifest["scenes"]["red,yellow"])
+    features = np.asarray(model.manifest.scenes["red,yellow"])
     np.testing.assert_array_equal(model.act("push red fast", scene=features).joints, model.act("push red fast").joints)
 
 
@@ -65,8 +66,13 @@ def test_threads_give_the_serial_results(model):
         ("push zzqx fast", ("red", "yellow"), ValueError, "no embedding for 'zzqx'"),
         ("push green fast", ("red", "yellow"), ValueError, r"'green' reads as green, which is not in the scene \(red, yellow\)"),
         ("push red fast", ("blue", "red"), ValueError, r"unknown scene \('blue', 'red'\); the bundle's scenes are"),
-        ("push red fast", np.zeros(9), ValueError, "10 finite image features, got shape"),
-        ("push red fast", np.full(10, np.nan), ValueError, "10 finite image features"),
+        ("push red fast", np.zeros(9), ValueError, r"10 image features finite in float32, got shape \(9,\)"),
+        ("push red fast", np.full(10, np.nan), ValueError, "10 image features finite in float32, got shape .10,. with non-finite"),
+        ("push red fast", np.full(10, 1e300), ValueError, "10 image features finite in float32, got shape .10,. with non-finite"),
+        ("push fast green", ("green", "red"), ValueError, "'fast' is in the adjective slot but reads as the adverb 'fast': a command is verb adjective adverb"),
+        ("red push fast", ("green", "red"), ValueError, "'red' is in the verb slot but reads as the adjective 'red'"),
+        ("push red pull", ("green", "red"), ValueError, "'pull' is in the adverb slot but reads as the verb 'pull'"),
+        ("push red yellow", ("yellow", "red"), ValueError, "'yellow' is in the adverb slot but reads as the adjective 'yellow'"),
     ],
 )
 def test_bad_commands(model, text, scene, error, message):
@@ -75,10 +81,18 @@ def test_bad_commands(model, text, scene, error, message):
 
 
 def test_bad_trajectories(model):
-    with pytest.raises(ValueError, match="non-empty .T, 10. array of finite values, got shape .3, 9."):
+    with pytest.raises(ValueError, match=r"non-empty \(T, 10\) array finite in float32, got shape \(3, 9\)"):
         model.describe(np.zeros((3, 9)))
-    with pytest.raises(ValueError, match="finite values"):
+    with pytest.raises(ValueError, match="finite in float32, got shape .5, 10. with non-finite values"):
         model.describe(np.full((5, 10), np.nan))
+    with pytest.raises(ValueError, match="finite in float32, got shape .5, 10. with non-finite values"):
+        model.describe(np.full((5, 10), 1e300))
+    with pytest.raises(ValueError, match="10 image features finite in float32"):
+        model.describe(np.zeros((5, 10)), scene=np.full(10, 1e300))
+    with pytest.raises(ValueError, match=r"joints has 1000000 rows; this bundle describes at most 1000 .* resample it first"):
+        model.describe(np.zeros((10**6, 10)))
+    assert model.max_describe_steps == 1000
+    model.describe(np.zeros((1000, 10)))  # the longest it takes
     with pytest.raises(ValueError, match="joints must be a 2-D"):
         model.describe(np.zeros(10))
     with pytest.raises(ValueError, match=r"got shape \(0, 10\)"):
@@ -105,6 +119,59 @@ def test_bundle_checks(tiny_bundle, tmp_path):
     with pytest.raises(ValueError, match="unknown bundle format version 9"):
         rprae_rt.load(future)
 
+
+def _variant(src, tmp_path, name, edit):
+    """A copy of the bundle `src` whose manifest `edit` changed (files listed as they are)."""
+    dst = tmp_path / name
+    shutil.copytree(src, dst)
+    manifest = json.loads((dst / "manifest.json").read_text())
+    edit(manifest, dst)
+    (dst / "manifest.json").write_text(json.dumps(manifest))
+    return dst
+
+
+def test_files_outside_the_bundle_folder_are_refused(tiny_bundle, tmp_path):
+    src = tiny_bundle[1]
+    outside = tmp_path / "secret.txt"
+    outside.write_text("not a bundle file")
+    digest = bundle_files.sha256(outside)
+
+    def absolute(m, dst):
+        m["files"][str(outside)] = digest
+
+    def parent(m, dst):
+        m["files"]["../secret.txt"] = digest
+
+    def link(m, dst):
+        (dst / "link.txt").symlink_to(outside)
+        m["files"]["link.txt"] = digest
+
+    for edit, message in [(absolute, "is not a plain file name"), (parent, "is not a plain file name"), (link, "not a link")]:
+        with pytest.raises(ValueError, match=message):
+            bundle_files.read(_variant(src, tmp_path, edit.__name__, edit))
+
+
+def test_a_bad_embeddings_table_is_refused(tiny_bundle, tmp_path):
+    src = tiny_bundle[1]
+
+    def table(values):
+        def edit(m, dst):
+            np.save(dst / "embeddings.npy", values(np.load(dst / "embeddings.npy")))
+            m["files"]["embeddings.npy"] = bundle_files.sha256(dst / "embeddings.npy")
+
+        return edit
+
+    def nan_row(t):
+        t[7] = np.nan
+        return t
+
+    for name, values, message in [
+        ("nan", nan_row, r"the vector of '.*' \(row 7\) is not finite"),
+        ("short", lambda t: t[:10], r"must be a float table of shape \(340, 50\)"),
+        ("ints", lambda t: t.astype(np.int64), "must be a float table"),
+    ]:
+        with pytest.raises(ValueError, match=message):
+            bundle_files.read(_variant(src, tmp_path, name, table(values)))
 
 def test_runtime_works_with_torch_blocked(tiny_bundle):
     code = f"""

@@ -61,7 +61,8 @@ def test_the_train_command_refuses_counts_below_one(tmp_path, capsys):
     from rprae_rt import cli
 
     for flag in ("--iterations", "--threads", "--checkpoint-every"):
-        with pytest.raises(SystemExit) as exit_:
-            cli.main(["train", "--fold", "1", "--out", str(tmp_path), flag, "0"])
-        assert exit_.value.code == 2 and f"argument {flag}: must be a positive integer, got 0" in capsys.readouterr().err
+        for bad in ("0", "-3"):
+            with pytest.raises(SystemExit) as exit_:
+                cli.main(["train", "--fold", "1", "--out", str(tmp_path), flag, bad])
+            assert exit_.value.code == 2 and f"argument {flag}: must be a positive integer, got {bad}" in capsys.readouterr().err
 

@@ -80,6 +80,11 @@ class TestResample:
         with pytest.raises(TypeError, match="length must be an int"):
             trajectory.resample(np.zeros((3, 2)), 2.0)
 
+    @pytest.mark.parametrize("length", [10**12, 2**62, 2**64, 10**30])
+    def test_more_rows_than_memory_holds_is_a_memory_error_not_an_abort(self, length):
+        with pytest.raises(MemoryError, match=f"traj resampled to {length} rows needs .* more memory than can be allocated"):
+            trajectory.resample(np.zeros((3, 10)), length)
+
 
 class TestMotionSteps:
     def test_counts_rows_up_to_the_last_move(self):

@@ -59,3 +59,9 @@ def integer(v: Any, name: str, minimum: int) -> int:
     if v < minimum:
         raise ValueError(f"{name} must be >= {minimum}, got {v}")
     return int(v)
+
+
+def float32(a: np.ndarray) -> np.ndarray:
+    """`a` as float32; values beyond float32's range become inf (to be caught by a finiteness check after)."""
+    with np.errstate(over="ignore"):
+        return a.astype(np.float32)

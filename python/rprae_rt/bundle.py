@@ -1,10 +1,11 @@
 """A model bundle on disk: a folder of ONNX graphs, an embeddings table and `manifest.json`.
 
-The manifest says everything needed to run the model: its format version,
-every file with its sha256, the opset, the vocabulary (words with vectors in
-``embeddings.npy``, and the 41 output tokens), the command length, the
-scenes, the initial posture, how it was trained and how it scored. `read`
-checks all of it before anything runs.
+The manifest (rprae_rt.manifest) says everything needed to run the model: its
+format version, every file with its sha256, the opset, the vocabulary (words
+with vectors in ``embeddings.npy``, and the 41 output tokens), the parts of
+speech of a command, the scenes, the initial posture, how it was trained and
+how it scored. `read` checks all of it, and the embeddings table, before
+anything runs.
 """
 
 from __future__ import annotations
@@ -14,17 +15,23 @@ import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
-FORMAT_VERSION = 1
+import numpy as np
+
+from rprae_rt import _arrays
+from rprae_rt.manifest import FORMAT_VERSION, Manifest, ManifestError
+
+__all__ = ["FORMAT_VERSION", "GRAPHS", "Bundle", "read", "sha256"]
+
 GRAPHS = ("retrofit.onnx", "description_encoder.onnx", "action_decoder.onnx", "action_encoder.onnx", "description_decoder.onnx")
-REQUIRED = ("format_version", "files", "words", "bos_eos", "tokens", "bos_eos_token", "trained_words", "groups", "colors", "words_per_command", "max_steps", "stop_threshold", "scenes", "initial_posture")
+EMBEDDINGS = "embeddings.npy"
 
 
 @dataclass(frozen=True)
 class Bundle:
     path: Path
-    manifest: dict[str, Any]
+    manifest: Manifest
+    embeddings: np.ndarray  # (len(words), E) float32, finite
 
     def file(self, name: str) -> Path:
         return self.path / name
@@ -47,23 +54,50 @@ def read(path: str | os.PathLike[str]) -> Bundle:
     manifest_path = root / "manifest.json"
     if not manifest_path.is_file():
         raise FileNotFoundError(f"no bundle at {root}: {manifest_path} is missing")
-    try:
-        manifest = json.loads(manifest_path.read_text())
-    except (json.JSONDecodeError, UnicodeDecodeError) as e:
-        raise ValueError(f"{manifest_path}: not valid JSON ({e})") from None
-    if not isinstance(manifest, dict) or manifest.get("format_version") != FORMAT_VERSION:
-        version = manifest.get("format_version") if isinstance(manifest, dict) else None
-        raise ValueError(f"{manifest_path}: unknown bundle format version {version!r}; this rprae_rt reads version {FORMAT_VERSION}")
-    missing = [k for k in REQUIRED if k not in manifest]
-    if missing:
-        raise ValueError(f"{manifest_path}: missing {', '.join(missing)}")
-    for name in (*GRAPHS, "embeddings.npy"):
-        if name not in manifest["files"]:
+    manifest = _manifest(manifest_path)
+    for name in (*GRAPHS, EMBEDDINGS):
+        if name not in manifest.files:
             raise ValueError(f"{manifest_path}: lists no {name}")
-    for name, digest in manifest["files"].items():
-        f = root / name
-        if not f.is_file():
-            raise FileNotFoundError(f"bundle file missing: {f}")
+    for name, digest in manifest.files.items():
+        f = _inside(root, name)
         if sha256(f) != digest:
             raise ValueError(f"{f}: sha256 does not match the manifest (the file is corrupt or was changed)")
-    return Bundle(root, manifest)
+    return Bundle(root, manifest, _embeddings(root / EMBEDDINGS, manifest))
+
+
+def _manifest(path: Path) -> Manifest:
+    try:
+        parsed = json.loads(path.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as e:
+        raise ValueError(f"{path}: not valid JSON ({e})") from None
+    except RecursionError:
+        raise ValueError(f"{path}: not a bundle manifest (JSON nested too deeply)") from None
+    try:
+        return Manifest.from_dict(parsed)
+    except ManifestError as e:
+        raise ValueError(f"{path}: {e}") from None
+
+
+def _inside(root: Path, name: str) -> Path:
+    """The bundle file `name`, a regular file inside `root` once links are resolved."""
+    f = root / name
+    if f.is_symlink() or not f.resolve().is_relative_to(root.resolve()):
+        raise ValueError(f"{f}: a bundle file must be a regular file inside the bundle folder, not a link")
+    if not f.is_file():
+        raise FileNotFoundError(f"bundle file missing: {f}")
+    return f
+
+
+def _embeddings(path: Path, m: Manifest) -> np.ndarray:
+    try:
+        table = np.load(path, allow_pickle=False)
+    except (ValueError, OSError) as e:
+        raise ValueError(f"{path}: not a numpy array file ({e})") from None
+    want = (len(m.words), m.embedding_dim)
+    if table.dtype.kind != "f" or table.shape != want:
+        raise ValueError(f"{path}: must be a float table of shape {want} (words x bos_eos), got {table.dtype} {table.shape}")
+    vectors = _arrays.float32(table)
+    bad = np.flatnonzero(~np.isfinite(vectors).all(axis=1))
+    if len(bad):
+        raise ValueError(f"{path}: the vector of {m.words[bad[0]]!r} (row {bad[0]}) is not finite")
+    return vectors

@@ -13,7 +13,12 @@ angles). With D(0, 0) = 0 and D(i, 0) = D(0, j) = inf otherwise,
   definition of dtaidistance and tslearn.
 
 ``window=w`` is a Sakoe-Chiba band: only cells with |i - j| <= w; where no
-warping path fits inside it the distance is ``inf``.
+warping path fits inside it the distance is ``inf``. A warping path's memory
+follows the band.
+
+Values so large that the accumulated cost overflows (about 1e150 in float64,
+1e18 in float32) raise ValueError naming the pair. Ctrl-C interrupts the
+batched forms within about 50 ms.
 
 Inputs may be float32 (computed in float32 when every input is float32),
 float64, or integers (cast to float64); results are float64. The batched
@@ -37,7 +42,13 @@ def _options(local: Any, window: Any) -> tuple[str, int | None]:
     """(local, window) checked for type and range; the core checks the name of `local`."""
     if not isinstance(local, str):
         raise TypeError(f"local must be 'euclidean' or 'sqeuclidean', got {type(local).__name__}")
-    return local, None if window is None else _arrays.integer(window, "window", 0)
+    if window is None:
+        return local, None
+    window = _arrays.integer(window, "window", 0)
+    return local, None if window >= _NO_LIMIT else window  # no trajectory is that long: no window
+
+
+_NO_LIMIT = 2**62
 
 
 def _typed(name: str, dtype: type[np.floating]) -> Any:

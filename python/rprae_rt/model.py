@@ -15,6 +15,7 @@ import numpy as np
 
 from rprae_rt import _arrays
 from rprae_rt.bundle import GRAPHS, Bundle, read
+from rprae_rt.manifest import N_JOINTS
 
 Scene = tuple[str, str] | Any
 
@@ -39,18 +40,20 @@ class Model:
         import onnxruntime as ort
 
         self.bundle = bundle
-        m = bundle.manifest
+        self.manifest = m = bundle.manifest
         options = ort.SessionOptions()
         options.intra_op_num_threads = threads
         options.inter_op_num_threads = 1
         self._sessions = {g: ort.InferenceSession(str(bundle.file(g)), options, providers=["CPUExecutionProvider"]) for g in GRAPHS}
-        self._vectors = np.load(bundle.file("embeddings.npy"))
-        self._index = {w: i for i, w in enumerate(m["words"])}
-        self._bos = np.asarray(m["bos_eos"], np.float32)
-        self._tokens = list(m["tokens"])
-        self._scenes = {tuple(k.split(",")): np.asarray(v, np.float32) for k, v in m["scenes"].items()}
-        self._start = np.asarray(m["initial_posture"], np.float32)
-        self._trained = list(m["trained_words"])
+        self._vectors = bundle.embeddings
+        self._index = {w: i for i, w in enumerate(m.words)}
+        self._bos = np.asarray(m.bos_eos, np.float32)
+        self._tokens = list(m.tokens)
+        self._scenes = {_scene_key(k): np.asarray(v, np.float32) for k, v in m.scenes.items()}
+        self._start = np.asarray(m.initial_posture, np.float32)
+        self._trained = list(m.trained_words)
+        self._slots = list(m.parts_of_speech)
+        self._reads_as = {w: (g, m.part_of_speech(g)) for w, g in m.groups.items()}  # word -> (group, part of speech)
         trained = self._retrofit(np.stack([self._vector(w) for w in self._trained]))
         self._trained_unit = trained / np.linalg.norm(trained, axis=1, keepdims=True)
 
@@ -73,24 +76,29 @@ class Model:
             if scene not in self._scenes:
                 raise ValueError(f"unknown scene {scene}; the bundle's scenes are {', '.join(f'({l}, {r})' for l, r in self._scenes)}")
             return self._scenes[scene]
-        v = _arrays.vector(scene, "scene")
-        if v.shape != (10,) or not np.isfinite(v).all():
-            raise ValueError(f"scene must be (left color, right color) or 10 finite image features, got shape {v.shape}")
-        return v.astype(np.float32)
+        v = _arrays.float32(_arrays.vector(scene, "scene"))  # checked after the cast: 1e300 is inf in float32
+        if v.shape != (N_JOINTS,) or not np.isfinite(v).all():
+            raise ValueError(f"scene must be (left color, right color) or {N_JOINTS} image features finite in float32, got {_describe(v)}")
+        return v
 
     def _words(self, text: Any) -> list[str]:
         if not isinstance(text, str):
             raise TypeError(f"text must be a str, got {type(text).__name__}")
         words = text.lower().split()
-        n = int(self.bundle.manifest["words_per_command"])
-        if len(words) != n:
-            raise ValueError(f"a command has {n} words (verb color adverb), got {len(words)}: {text!r}")
+        slots = " ".join(self.manifest.parts_of_speech)
+        if len(words) != self.manifest.words_per_command:
+            raise ValueError(f"a command has {self.manifest.words_per_command} words ({slots}), got {len(words)}: {text!r}")
         unknown = [w for w in words if w not in self._index]
         if unknown:
             raise ValueError(f"no embedding for {', '.join(repr(w) for w in unknown)} in this bundle's vocabulary")
         return words
 
-    def ground(self, words: list[str], embedded: np.ndarray) -> tuple[Grounding, ...]:
+    def ground(self, text: str) -> tuple[Grounding, ...]:
+        """Each word of `text` with its nearest trained word after retrofitting; nothing is checked beyond the vocabulary."""
+        words = self._words(text)
+        return self._ground(words, self._retrofit(np.stack([self._vector(w) for w in words])))
+
+    def _ground(self, words: list[str], embedded: np.ndarray) -> tuple[Grounding, ...]:
         unit = embedded / np.linalg.norm(embedded, axis=1, keepdims=True)
         sims = unit @ self._trained_unit.T
         return tuple(Grounding(w, self._trained[int(s.argmax())], float(s.max())) for w, s in zip(words, sims))
@@ -100,14 +108,26 @@ class Model:
         words = self._words(text)
         image = self._image(scene)
         embedded = self._retrofit(np.stack([self._bos, *[self._vector(w) for w in words]]))
-        grounding = self.ground(words, embedded[1:])
+        grounding = self._ground(words, embedded[1:])
+        groups = self._check_roles(grounding)
         if isinstance(scene, tuple) and isinstance(scene[0], str):
-            groups = self.bundle.manifest["groups"]
-            color = groups.get(words[1], groups.get(grounding[1].nearest))  # Table I's group, else the grounding's
-            if color in self.bundle.manifest["colors"] and color not in scene:
-                raise ValueError(f"{words[1]!r} reads as {color}, which is not in the scene ({scene[0]}, {scene[1]})")
+            color = next(g for g in groups if g in self.manifest.colors)
+            if color not in scene:
+                word = words[groups.index(color)]
+                raise ValueError(f"{word!r} reads as {color}, which is not in the scene ({scene[0]}, {scene[1]})")
         joints = self._generate(embedded[None], image[None], self._start[None])[0]
         return Action(joints, len(joints), tuple(words), grounding)
+
+    def _check_roles(self, grounding: tuple[Grounding, ...]) -> list[str]:
+        """The group each word reads as (Table I's, else its nearest trained word's); each must be of its slot's part of speech."""
+        groups = []
+        for g, slot in zip(grounding, self._slots):
+            group, pos = self._reads_as.get(g.word) or self._reads_as[g.nearest]
+            if pos != slot:
+                how = "" if g.word in self._reads_as else f" (its nearest trained word is {g.nearest!r})"
+                raise ValueError(f"{g.word!r} is in the {slot} slot but reads as the {pos} {group!r}{how}: a command is {' '.join(self._slots)}")
+            groups.append(group)
+        return groups
 
     def act_batch(self, commands: Seq[Seq[str]], images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
         """B commands (3 known words each), initial images (B, 10), initial postures (B, 10) ->
@@ -126,16 +146,28 @@ class Model:
     def _decode(self, z: np.ndarray, images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
         """Latents (B, Z) -> trajectories from the initial postures, cut at the first stop."""
         joints, stop = self._run("action_decoder.onnx", z=z, start=starts, image=images)
-        threshold = float(self.bundle.manifest["stop_threshold"])
+        threshold = self.manifest.stop_threshold
         return [j[: _length(s, threshold)].astype(np.float32) for j, s in zip(joints, stop)]
 
+    @property
+    def max_describe_steps(self) -> int:
+        """The longest trajectory `describe` takes: 20 x the bundle's max_steps (1000 rows for NAO)."""
+        return 20 * self.manifest.max_steps
+
     def describe(self, joints: Any, scene: Scene = ("red", "yellow")) -> str:
-        """A trajectory (T, 10) in normalized units -> words, e.g. "push red fast"."""
-        traj = _arrays.trajectory(joints, "joints").astype(np.float32)
-        if traj.shape[1] != 10 or len(traj) == 0 or not np.isfinite(traj).all():
-            raise ValueError(f"joints must be a non-empty (T, 10) array of finite values, got shape {traj.shape}")
+        """A trajectory (T, 10) in normalized units, T <= max_describe_steps -> words, e.g. "push red fast"."""
+        traj = _arrays.trajectory(joints, "joints")
+        limit = self.max_describe_steps
+        if len(traj) > limit:
+            raise ValueError(
+                f"joints has {len(traj)} rows; this bundle describes at most {limit} (its actions have at most "
+                f"{self.manifest.max_steps}): resample it first (rprae_rt.trajectory.resample)"
+            )
+        traj = _arrays.float32(traj)
+        if traj.shape[1] != N_JOINTS or len(traj) == 0 or not np.isfinite(traj).all():
+            raise ValueError(f"joints must be a non-empty (T, {N_JOINTS}) array finite in float32, got {_describe(traj)}")
         words = self.describe_batch([traj], self._image(scene)[None])[0]
-        end = self.bundle.manifest["bos_eos_token"]
+        end = self.manifest.bos_eos_token
         return " ".join(words[: words.index(end)] if end in words else words)
 
     def describe_batch(self, trajectories: Seq[np.ndarray], images: np.ndarray) -> list[tuple[str, ...]]:
@@ -162,6 +194,17 @@ class Model:
             padded[k, : len(t)] = t
         z: np.ndarray = self._run("action_encoder.onnx", joints=padded, image=np.asarray(images, np.float32), lengths=lengths)[0]
         return z
+
+
+def _scene_key(key: str) -> tuple[str, str]:
+    left, right = key.split(",")
+    return left, right
+
+
+def _describe(a: np.ndarray) -> str:
+    if a.size and not np.isfinite(a).all():
+        return f"shape {a.shape} with non-finite values"
+    return f"shape {a.shape}"
 
 
 def _length(stop: np.ndarray, threshold: float) -> int:

@@ -9,10 +9,13 @@ pattern index 0..71, each recorded once per session.
 from __future__ import annotations
 
 import os
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+from rprae_rt.manifest import N_JOINTS
 
 DATA_ENV = "RPRAE_DATA"
 SPLITS = ("train", "test")
@@ -63,19 +66,34 @@ def behaviors(root: str | os.PathLike[str] | None = None) -> list[Recording]:
     base = find_root(root)
     out = []
     for split in SPLITS:
-        for session_dir in sorted((base / f"behavior_{split}").iterdir()):
+        folder = base / f"behavior_{split}"
+        if not folder.is_dir():
+            raise FileNotFoundError(f"{folder} is missing: the PRAE layout has {' and '.join(f'behavior_{s}/' for s in SPLITS)}")
+        for session_dir in sorted(p for p in folder.iterdir() if p.is_dir()):
             for f in sorted(session_dir.glob("target*.txt")):
-                out.append(Recording(split, session_dir.name, int(f.stem[len("target"):]), _read(f)))
+                out.append(Recording(split, session_dir.name, _pattern(f), _read(f)))
     if not out:
         raise FileNotFoundError(f"no behavior files under {base}")
     return out
 
 
+def _pattern(path: Path) -> int:
+    """The action pattern of ``target%06d.txt``."""
+    digits = path.stem[len("target"):]
+    if not digits.isdigit() or not 0 <= int(digits) < 72:
+        raise ValueError(f"{path}: not a recording's name: target<pattern>.txt with pattern 0..71 (e.g. target000005.txt)")
+    return int(digits)
+
+
 def _read(path: Path) -> np.ndarray:
     try:
-        joints = np.loadtxt(path, ndmin=2)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # numpy's note on an empty file: reported below
+            joints = np.loadtxt(path, ndmin=2)
     except ValueError as e:
         raise ValueError(f"{path}: not a numeric matrix ({e})") from None
+    if joints.shape[0] == 0 or joints.shape[1] != N_JOINTS:
+        raise ValueError(f"{path}: must be a T x {N_JOINTS} matrix of joint angles with T >= 1, got {joints.shape[0]} x {joints.shape[1]}")
     if not np.isfinite(joints).all():
         raise ValueError(f"{path}: contains NaN or inf")
     return joints

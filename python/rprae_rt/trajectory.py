@@ -55,7 +55,10 @@ def denormalize(traj: Any, lo: Any, hi: Any, out: tuple[float, float] = MODEL_RA
 def resample(traj: Any, length: int) -> np.ndarray:
     """traj (T, d) linearly resampled to (length, d); first and last rows are kept."""
     arr, dtype = _input(traj)
-    return _native.resample(arr, _arrays.integer(length, "length", 1)).astype(dtype, copy=False)
+    length = _arrays.integer(length, "length", 1)
+    if length >= 2**62:  # beyond any allocation, and beyond what the native call takes
+        raise MemoryError(f"traj resampled to {length} rows needs {length * arr.shape[1]} values, more memory than can be allocated")
+    return _native.resample(arr, length).astype(dtype, copy=False)
 
 
 def motion_steps(traj: Any, tol: float) -> int:

@@ -1,4 +1,4 @@
-"""Experiments 1 and 2 of the paper for any agent that describes and acts (a checkpoint now, a bundle later).
+"""Experiments 1 and 2 of the paper for any agent that describes and acts (a checkpoint or a bundle: `agent`).
 
 `experiment1` describes every recording; `experiment2` acts every
 description of every recording (all 5 x 5 x 5 synonym combinations, split by
@@ -242,4 +242,4 @@ def bundle_report(path: str | os.PathLike[str], sequences: list[Sequence]) -> di
     from rprae_train.agent import BundleAgent
 
     model = rprae_rt.load(path)
-    return report(BundleAgent(model), sequences, Fold(int(model.bundle.manifest["training"]["fold"])))
+    return report(BundleAgent(model), sequences, Fold(int(model.manifest.training["fold"])))

@@ -19,6 +19,7 @@ and the initial posture (mean first row).
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import warnings
@@ -29,13 +30,14 @@ import numpy as np
 import torch
 from torch import nn
 
-from rprae_rt.bundle import FORMAT_VERSION, GRAPHS, sha256
+from rprae_rt.bundle import GRAPHS, sha256
+from rprae_rt.manifest import FORMAT_VERSION, Manifest
 from rprae_train import checkpoint
 from rprae_train.data import ARRANGEMENTS, Sequence
 from rprae_train.embeddings import Embeddings, frequent_words
 from rprae_train.folds import Fold
 from rprae_train.model import DESCRIPTION_LENGTH, RPRAE
-from rprae_train.synonyms import BOS_EOS, COLORS, TOKENS, WORDS, group_of
+from rprae_train.synonyms import BOS_EOS, COLORS, PARTS_OF_SPEECH, TOKENS, WORDS, group_of
 
 OPSET = 17
 
@@ -176,25 +178,25 @@ def export_bundle(ckpt: Path, emb: Embeddings, sequences: list[Sequence], out: P
     np.save(out / "embeddings.npy", emb.table(words).astype(np.float16))
     scenes = {f"{l},{r}": np.mean([s.image for s in sequences if (s.left_color, s.right_color) == (l, r)], axis=0).tolist() for l, r in ARRANGEMENTS}
     files = {name: sha256(out / name) for name in (*GRAPHS, "embeddings.npy")}
-    manifest = {
-        "format_version": FORMAT_VERSION,
-        "opset": OPSET,
-        "files": files,
-        "words": words,
-        "bos_eos": emb.bos_eos().astype(float).tolist(),
-        "tokens": list(TOKENS),
-        "bos_eos_token": BOS_EOS,
-        "trained_words": [w for w in WORDS if w not in _held_out(meta)],
-        "groups": {w: group_of(w) for w in WORDS},
-        "colors": list(COLORS),
-        "words_per_command": 3,
-        "max_steps": model.cfg.max_steps,
-        "stop_threshold": model.cfg.stop_threshold,
-        "scenes": scenes,
-        "initial_posture": np.mean([s.joints[0] for s in sequences], axis=0).astype(float).tolist(),
-        "training": {k: meta.get(k) for k in ("model", "preset", "fold", "actions", "seed", "model_config", "train_config", "embeddings", "iteration")},
-        "evaluation": {},  # add_evaluation fills it
-    }
+    manifest = Manifest(
+        format_version=FORMAT_VERSION,
+        opset=OPSET,
+        files=files,
+        words=words,
+        bos_eos=emb.bos_eos().astype(float).tolist(),
+        tokens=list(TOKENS),
+        bos_eos_token=BOS_EOS,
+        trained_words=[w for w in WORDS if w not in _held_out(meta)],
+        groups={w: group_of(w) for w in WORDS},
+        parts_of_speech={pos: list(groups) for pos, groups in PARTS_OF_SPEECH.items()},
+        colors=list(COLORS),
+        max_steps=model.cfg.max_steps,
+        stop_threshold=model.cfg.stop_threshold,
+        scenes=scenes,
+        initial_posture=np.mean([s.joints[0] for s in sequences], axis=0).astype(float).tolist(),
+        training={k: meta.get(k) for k in ("model", "preset", "fold", "actions", "seed", "model_config", "train_config", "embeddings", "iteration")},
+        evaluation={},  # add_evaluation fills it
+    )
     path = out / "manifest.json"
     _write_manifest(path, manifest)
     return path
@@ -205,8 +207,8 @@ def add_evaluation(manifest_path: Path, sequences: list[Sequence]) -> dict[str, 
     from rprae_train import evaluate
 
     result = evaluate.bundle_report(manifest_path.parent, sequences)
-    manifest = json.loads(manifest_path.read_text())
-    training = manifest["training"]
+    manifest = Manifest.from_dict(json.loads(manifest_path.read_text()))
+    training = manifest.training
     evaluation = {
         "computed_on": "this bundle (onnxruntime), every recording of the NAO data and every description of each",
         "fold": training["fold"],
@@ -218,9 +220,9 @@ def add_evaluation(manifest_path: Path, sequences: list[Sequence]) -> dict[str, 
     }
     if training["actions"] == "all" and training["fold"] == 0:
         evaluation["note"] = "trained on every action and word: these scores are fits, not estimates; the cross-validation report (docs/reproduction/report.md) estimates unseen words"
-    manifest["evaluation"] = _no_nan(evaluation)
+    manifest = dataclasses.replace(manifest, evaluation=_no_nan(evaluation))
     _write_manifest(manifest_path, manifest)
-    return dict(manifest["evaluation"])
+    return dict(manifest.evaluation)
 
 
 def _no_nan(value: Any) -> Any:
@@ -232,9 +234,10 @@ def _no_nan(value: Any) -> Any:
     return value
 
 
-def _write_manifest(path: Path, manifest: dict[str, Any]) -> None:
+def _write_manifest(path: Path, manifest: Manifest) -> None:
+    Manifest.from_dict(json.loads(json.dumps(manifest.to_dict())))  # what the runtime will check
     tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(manifest, indent=1, allow_nan=False))
+    tmp.write_text(json.dumps(manifest.to_dict(), indent=1, allow_nan=False))
     os.replace(tmp, path)
 
 

@@ -144,11 +144,81 @@ pub fn distance<T: Real>(x: ArrayView2<T>, y: ArrayView2<T>, opts: &Options) -> 
         }
         std::mem::swap(&mut prev, &mut cur);
     }
-    let (lo, hi) = opts.columns(x.nrows(), m);
-    Ok(if (lo..=hi).contains(&m) {
-        finish(prev[m], opts)
-    } else {
-        f64::INFINITY
+    if !fits(x.nrows(), m, opts) {
+        return Ok(f64::INFINITY);
+    }
+    check_overflow(prev[m].to_f64(), &x, &y, opts, || ("x".into(), "y".into()))?;
+    Ok(finish(prev[m], opts))
+}
+
+/// The accumulated costs of the cells inside the window, row by row: memory
+/// follows the band, `O(n * (2w + 1))`, not `O(n * m)`.
+struct Band<T> {
+    cells: Vec<T>,
+    /// Row `i` holds columns `cols[i].0..=cols[i].1` from `start[i]` on.
+    start: Vec<usize>,
+    cols: Vec<(usize, usize)>,
+}
+
+impl<T: Real> Band<T> {
+    fn new(n: usize, m: usize, opts: &Options) -> Result<Self, Error> {
+        let mut cols = vec![(0, 0)];
+        cols.extend((1..=n).map(|i| opts.columns(i, m)));
+        let mut start = Vec::with_capacity(cols.len());
+        let mut len: u128 = 0;
+        for &(lo, hi) in &cols {
+            start.push(len as usize);
+            len += (hi + 1).saturating_sub(lo) as u128;
+        }
+        let too_large = || Error::TooLarge {
+            what: format!("the warping path of a {n} x {m} pair"),
+            cells: len,
+        };
+        let len = usize::try_from(len).map_err(|_| too_large())?;
+        let cells = try_filled(len, 1, T::INFINITY, || format!("the warping path of a {n} x {m} pair"))?;
+        Ok(Band { cells, start, cols })
+    }
+
+    #[inline(always)]
+    fn get(&self, i: usize, j: usize) -> T {
+        let (lo, hi) = self.cols[i];
+        if (lo..=hi).contains(&j) {
+            self.cells[self.start[i] + j - lo]
+        } else {
+            T::INFINITY
+        }
+    }
+
+    #[inline(always)]
+    fn set(&mut self, i: usize, j: usize, v: T) {
+        let k = self.start[i] + j - self.cols[i].0;
+        self.cells[k] = v;
+    }
+}
+
+/// Whether a warping path from `(1, 1)` to `(n, m)` fits inside the window.
+pub(crate) fn fits(n: usize, m: usize, opts: &Options) -> bool {
+    opts.window.is_none_or(|w| n.abs_diff(m) <= w)
+}
+
+/// `Overflow` where the accumulated cost is infinite although a path fits: the values are too large.
+pub(crate) fn check_overflow<T: Real>(
+    result: f64,
+    x: &ArrayView2<T>,
+    y: &ArrayView2<T>,
+    opts: &Options,
+    names: impl Fn() -> (String, String),
+) -> Result<(), Error> {
+    if result.is_finite() || !fits(x.nrows(), y.nrows(), opts) {
+        return Ok(());
+    }
+    let largest = x.iter().chain(y.iter()).fold(0.0f64, |a, v| a.max(v.to_f64().abs()));
+    let (x, y) = names();
+    Err(Error::Overflow {
+        x,
+        y,
+        largest,
+        dtype: T::NAME,
     })
 }
 
@@ -164,29 +234,31 @@ pub fn warping_path<T: Real>(
     validate(&x, &y)?;
     let (xf, yf) = (frames(&x), frames(&y));
     let ((n, d), m) = (x.dim(), y.nrows());
+    if !fits(n, m, opts) {
+        return Ok((f64::INFINITY, Vec::new()));
+    }
     let squared = opts.local.is_squared();
-    let w = m + 1;
-    let mut acc = try_filled(n + 1, w, T::INFINITY, || {
-        format!("the warping path of a {n} x {m} pair")
-    })?;
-    acc[0] = T::ZERO;
+    let mut acc = Band::new(n, m, opts)?;
+    acc.set(0, 0, T::ZERO);
     for i in 1..=n {
         let (lo, hi) = opts.columns(i, m);
         for j in lo..=hi {
-            let best = min(min(acc[(i - 1) * w + j - 1], acc[(i - 1) * w + j]), acc[i * w + j - 1]);
-            acc[i * w + j] = local_cost(&xf[(i - 1) * d..i * d], &yf[(j - 1) * d..j * d], squared) + best;
+            let best = min(min(acc.get(i - 1, j - 1), acc.get(i - 1, j)), acc.get(i, j - 1));
+            acc.set(
+                i,
+                j,
+                local_cost(&xf[(i - 1) * d..i * d], &yf[(j - 1) * d..j * d], squared) + best,
+            );
         }
     }
-    let total = acc[n * w + m];
-    if !total.is_finite() {
-        return Ok((f64::INFINITY, Vec::new()));
-    }
+    let total = acc.get(n, m);
+    check_overflow(total.to_f64(), &x, &y, opts, || ("x".into(), "y".into()))?;
     let mut path = vec![[n - 1, m - 1]];
     let (mut i, mut j) = (n, m);
     while (i, j) != (1, 1) {
-        let diag = acc[(i - 1) * w + j - 1];
-        let up = acc[(i - 1) * w + j];
-        let left = acc[i * w + j - 1];
+        let diag = acc.get(i - 1, j - 1);
+        let up = acc.get(i - 1, j);
+        let left = acc.get(i, j - 1);
         if diag <= up && diag <= left {
             (i, j) = (i - 1, j - 1);
         } else if up <= left {

@@ -27,6 +27,17 @@ pub enum Error {
     UnknownLocal(String),
     #[error("{what} needs {cells} values, more memory than can be allocated")]
     TooLarge { what: String, cells: u128 },
+    #[error(
+        "{x} and {y}: their DTW cost overflows {dtype} (largest |value| {largest:e}); scale the trajectories down"
+    )]
+    Overflow {
+        x: String,
+        y: String,
+        largest: f64,
+        dtype: &'static str,
+    },
+    #[error("interrupted")]
+    Interrupted,
     #[error("{arg}: {reason}")]
     Invalid { arg: String, reason: String },
 }

@@ -18,7 +18,7 @@ mod simd;
 pub mod trajectory;
 mod validate;
 
-pub use batch::{matrix, pairs};
+pub use batch::{matrix, matrix_with_cancel, pairs, pairs_with_cancel, Cancel};
 pub use dtw::{distance, warping_path, LocalCost, Options};
 pub use error::Error;
 pub use real::Real;

@@ -17,6 +17,8 @@ pub trait Real:
 {
     const ZERO: Self;
     const INFINITY: Self;
+    /// The type's name in messages.
+    const NAME: &'static str;
     fn sqrt(self) -> Self;
     fn mul_add(self, a: Self, b: Self) -> Self;
     fn to_f64(self) -> f64;
@@ -28,6 +30,7 @@ macro_rules! impl_real {
         impl Real for $t {
             const ZERO: Self = 0.0;
             const INFINITY: Self = <$t>::INFINITY;
+            const NAME: &'static str = stringify!($t);
             #[inline(always)]
             fn sqrt(self) -> Self {
                 <$t>::sqrt(self)

@@ -2,6 +2,7 @@
 
 use ndarray::{Array2, ArrayView2};
 
+use crate::error::try_filled;
 use crate::validate::check_one;
 use crate::Error;
 
@@ -17,16 +18,20 @@ pub fn resample(traj: ArrayView2<f64>, length: usize) -> Result<Array2<f64>, Err
     } else {
         0.0
     };
-    Ok(Array2::from_shape_fn((length, d), |(r, k)| {
+    let mut cells = try_filled(length, d, 0.0, || format!("traj resampled to {length} rows"))?;
+    for (r, row) in cells.chunks_exact_mut(d).enumerate() {
         let pos = r as f64 * step;
         let i = (pos.floor() as usize).min(t - 1);
         let frac = pos - i as f64;
-        if i + 1 < t && frac > 0.0 {
-            traj[[i, k]] * (1.0 - frac) + traj[[i + 1, k]] * frac
-        } else {
-            traj[[i, k]]
+        for (k, v) in row.iter_mut().enumerate() {
+            *v = if i + 1 < t && frac > 0.0 {
+                traj[[i, k]] * (1.0 - frac) + traj[[i + 1, k]] * frac
+            } else {
+                traj[[i, k]]
+            };
         }
-    }))
+    }
+    Ok(Array2::from_shape_vec((length, d), cells).expect("d values per row"))
 }
 
 /// The number of rows up to the point after which no joint moves more than

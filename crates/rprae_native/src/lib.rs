@@ -5,17 +5,58 @@
 //! objects live in `rprae_rt.dtw` and `rprae_rt.trajectory`.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::mpsc::{self, RecvTimeoutError};
+use std::time::Duration;
 
-use dtw_core::{Error, Lanes, LocalCost, Options};
+use dtw_core::{Cancel, Error, Lanes, LocalCost, Options};
 use ndarray::{Array1, Array2, ArrayView2};
 use numpy::{Element, IntoPyArray, PyArray1, PyArray2, PyReadonlyArray2};
 use pyo3::exceptions::{PyMemoryError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
-/// Run `f` without the GIL; a core error becomes ValueError (MemoryError when too large), and a panic
-/// (a bug: inputs are validated) becomes RuntimeError instead of reaching Python.
+/// How often a long batched call looks for Ctrl-C.
+const SIGNAL_POLL: Duration = Duration::from_millis(50);
+
+type Caught<R> = std::thread::Result<Result<R, Error>>;
+
+/// Run `f` without the GIL; see `raise` for what its outcome becomes.
 fn run<R: Send>(py: Python<'_>, f: impl FnOnce() -> Result<R, Error> + Send) -> PyResult<R> {
-    py.detach(|| catch_unwind(AssertUnwindSafe(f)))
+    raise(py.detach(|| catch_unwind(AssertUnwindSafe(f))))
+}
+
+/// `run` for the batched calls: `f` runs on a scoped thread while this one
+/// checks for signals, so Ctrl-C cancels it between packs instead of after it.
+fn run_interruptible<R: Send>(py: Python<'_>, f: impl FnOnce(&Cancel) -> Result<R, Error> + Send) -> PyResult<R> {
+    let cancel = Cancel::default();
+    std::thread::scope(|s| {
+        let (tx, mut rx) = mpsc::channel::<Caught<R>>();
+        let cancel = &cancel;
+        s.spawn(move || tx.send(catch_unwind(AssertUnwindSafe(|| f(cancel)))));
+        loop {
+            let (back, got) = py.detach(move || {
+                let got = rx.recv_timeout(SIGNAL_POLL);
+                (rx, got)
+            });
+            rx = back;
+            match got {
+                Ok(outcome) => return raise(outcome),
+                Err(RecvTimeoutError::Disconnected) => return raise(Err(Box::new("worker ended"))),
+                Err(RecvTimeoutError::Timeout) => {
+                    if let Err(signal) = py.check_signals() {
+                        cancel.request();
+                        let _ = py.detach(move || rx.recv());
+                        return Err(signal);
+                    }
+                }
+            }
+        }
+    })
+}
+
+/// A core error becomes ValueError (MemoryError when too large), and a panic
+/// (a bug: inputs are validated) becomes RuntimeError instead of reaching Python.
+fn raise<R>(outcome: Caught<R>) -> PyResult<R> {
+    outcome
         .map_err(|_| PyRuntimeError::new_err("internal error in dtw_core (please report it)"))?
         .map_err(|e| match e {
             Error::TooLarge { .. } => PyMemoryError::new_err(e.to_string()),
@@ -68,7 +109,7 @@ fn pairs<'py, T: Lanes + Element>(
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let opts = options(local, window)?;
     let (xs, ys) = (views(&xs), views(&ys));
-    let values = run(py, || dtw_core::pairs(&xs, &ys, &opts))?;
+    let values = run_interruptible(py, |c| dtw_core::pairs_with_cancel(&xs, &ys, &opts, c))?;
     Ok(Array1::from(values).into_pyarray(py))
 }
 
@@ -82,7 +123,7 @@ fn matrix<'py, T: Lanes + Element>(
     let opts = options(local, window)?;
     let xs = views(&xs);
     let ys = ys.as_deref().map(views);
-    Ok(run(py, || dtw_core::matrix(&xs, ys.as_deref(), &opts))?.into_pyarray(py))
+    Ok(run_interruptible(py, |c| dtw_core::matrix_with_cancel(&xs, ys.as_deref(), &opts, c))?.into_pyarray(py))
 }
 
 macro_rules! typed {

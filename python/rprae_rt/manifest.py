@@ -1,0 +1,184 @@
+"""A bundle's manifest.json as one typed definition, written by export and checked here before anything runs.
+
+`Manifest.from_dict` refuses any field of the wrong type, range or length
+with a message that names the field; `to_dict` is what export writes.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+FORMAT_VERSION = 2
+N_JOINTS = 10  # NAO: both arms' joint angles, also the length of an image feature vector
+_SHA256 = re.compile(r"[0-9a-f]{64}")
+
+
+class ManifestError(ValueError):
+    """A manifest field is missing or has the wrong type, range or length."""
+
+
+@dataclass(frozen=True)
+class Manifest:
+    format_version: int
+    opset: int
+    files: dict[str, str]  # plain file name in the bundle folder -> hex sha256
+    words: list[str]  # one per row of embeddings.npy
+    bos_eos: list[float]  # the <BOS>/<EOS> input vector, (E,)
+    tokens: list[str]  # the description decoder's outputs
+    bos_eos_token: str
+    trained_words: list[str]  # the words the model saw paired with actions
+    groups: dict[str, str]  # Table I word -> its synonym group
+    parts_of_speech: dict[str, list[str]]  # in command order: part of speech -> its groups
+    colors: list[str]  # the groups a scene is made of
+    max_steps: int
+    stop_threshold: float  # probability in (0, 1)
+    scenes: dict[str, list[float]]  # "left,right" -> 10 image features
+    initial_posture: list[float]  # (10,) normalized joint angles
+    training: dict[str, Any] = field(default_factory=dict)
+    evaluation: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def words_per_command(self) -> int:
+        return len(self.parts_of_speech)
+
+    @property
+    def embedding_dim(self) -> int:
+        return len(self.bos_eos)
+
+    def part_of_speech(self, group: str) -> str:
+        return next(pos for pos, groups in self.parts_of_speech.items() if group in groups)
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: Any) -> Manifest:
+        """`d` (parsed JSON) checked field by field; ManifestError names the first bad one."""
+        if not isinstance(d, dict):
+            raise ManifestError(f"the manifest must be a JSON object, got {type(d).__name__}")
+        version = d.get("format_version")
+        if version != FORMAT_VERSION:
+            raise ManifestError(f"unknown bundle format version {version!r}; this rprae_rt reads version {FORMAT_VERSION}")
+        missing = [k for k in cls.__dataclass_fields__ if k not in d and k not in ("training", "evaluation")]
+        if missing:
+            raise ManifestError(f"missing {', '.join(missing)}")
+        m = cls(
+            format_version=version,
+            opset=_int(d, "opset", 1),
+            files=_mapping(d, "files", _file_name, _digest),
+            words=_strings(d, "words", unique=True),
+            bos_eos=_floats(d, "bos_eos"),
+            tokens=_strings(d, "tokens", unique=True),
+            bos_eos_token=_string(d["bos_eos_token"], "bos_eos_token"),
+            trained_words=_strings(d, "trained_words", unique=True),
+            groups=_mapping(d, "groups", _string, _string),
+            parts_of_speech=_mapping(d, "parts_of_speech", _string, lambda v, n: _strings({n: v}, n, unique=True)),
+            colors=_strings(d, "colors", unique=True),
+            max_steps=_int(d, "max_steps", 2),
+            stop_threshold=_probability(d, "stop_threshold"),
+            scenes=_mapping(d, "scenes", _string, lambda v, n: _floats({n: v}, n, N_JOINTS)),
+            initial_posture=_floats(d, "initial_posture", N_JOINTS),
+            training=_mapping(d, "training", _string, lambda v, n: v) if "training" in d else {},
+            evaluation=_mapping(d, "evaluation", _string, lambda v, n: v) if "evaluation" in d else {},
+        )
+        m._check_consistent()
+        return m
+
+    def _check_consistent(self) -> None:
+        known = set(self.words)
+        _subset(self.trained_words, known, "trained_words", "words")
+        _subset([w for w in self.tokens if w != self.bos_eos_token], set(self.groups), "tokens", "groups")
+        if self.bos_eos_token not in self.tokens:
+            raise ManifestError(f"bos_eos_token {self.bos_eos_token!r} is not one of the tokens")
+        _subset(self.trained_words, set(self.groups), "trained_words", "groups")
+        all_groups = [g for gs in self.parts_of_speech.values() for g in gs]
+        if not all_groups or len(all_groups) != len(set(all_groups)):
+            raise ManifestError("parts_of_speech must list each group once, under one part of speech")
+        _subset(list(self.groups.values()), set(all_groups), "groups' values", "parts_of_speech")
+        _subset(self.colors, set(all_groups), "colors", "parts_of_speech")
+        if not self.scenes:
+            raise ManifestError("scenes is empty: a bundle needs at least one scene")
+        for key in self.scenes:
+            left_right = key.split(",")
+            if len(left_right) != 2 or not all(c in self.colors for c in left_right):
+                raise ManifestError(f"scenes: key {key!r} must be 'left,right' with two of the colors {', '.join(self.colors)}")
+        if "manifest.json" in self.files:
+            raise ManifestError("files must not list manifest.json itself")
+        if not self.embedding_dim:
+            raise ManifestError("bos_eos is empty: the embedding dimension must be at least 1")
+
+
+def _int(d: dict[str, Any], name: str, minimum: int) -> int:
+    v = d[name]
+    if isinstance(v, bool) or not isinstance(v, int) or v < minimum:
+        raise ManifestError(f"{name} must be an integer >= {minimum}, got {v!r}")
+    return v
+
+
+def _probability(d: dict[str, Any], name: str) -> float:
+    v = d[name]
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 < v < 1.0:
+        raise ManifestError(f"{name} must be a probability strictly between 0 and 1, got {v!r}")
+    return float(v)
+
+
+def _string(v: Any, name: str) -> str:
+    if not isinstance(v, str) or not v:
+        raise ManifestError(f"{name} must be a non-empty string, got {_short(v)}")
+    return v
+
+
+def _strings(d: dict[str, Any], name: str, *, unique: bool) -> list[str]:
+    v = d[name]
+    if not isinstance(v, list) or not v:
+        raise ManifestError(f"{name} must be a non-empty list of strings, got {_short(v)}")
+    out = [_string(s, f"{name}[{k}]") for k, s in enumerate(v)]
+    if unique and len(set(out)) != len(out):
+        dup = next(s for s in out if out.count(s) > 1)
+        raise ManifestError(f"{name} lists {dup!r} twice")
+    return out
+
+
+def _floats(d: dict[str, Any], name: str, length: int | None = None) -> list[float]:
+    v = d[name]
+    if not isinstance(v, list) or (length is not None and len(v) != length):
+        want = f"{length} numbers" if length is not None else "a list of numbers"
+        raise ManifestError(f"{name} must be {want}, got {_short(v)}")
+    for k, x in enumerate(v):
+        if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
+            raise ManifestError(f"{name}[{k}] must be a finite number, got {x!r}")
+    return [float(x) for x in v]
+
+
+def _mapping(d: dict[str, Any], name: str, key: Any, value: Any) -> dict[str, Any]:
+    v = d[name]
+    if not isinstance(v, dict):
+        raise ManifestError(f"{name} must be a JSON object, got {_short(v)}")
+    return {key(k, f"{name} key"): value(x, f"{name}[{k!r}]") for k, x in v.items()}
+
+
+def _file_name(v: Any, name: str) -> str:
+    s = _string(v, name)
+    if s in (".", "..") or "/" in s or "\\" in s or "\0" in s:
+        raise ManifestError(f"files: {s!r} is not a plain file name in the bundle folder")
+    return s
+
+
+def _digest(v: Any, name: str) -> str:
+    if not isinstance(v, str) or not _SHA256.fullmatch(v):
+        raise ManifestError(f"{name} must be a sha256 in 64 lowercase hex digits, got {_short(v)}")
+    return v
+
+
+def _subset(items: list[str], allowed: set[str], name: str, of: str) -> None:
+    stray = [w for w in items if w not in allowed]
+    if stray:
+        raise ManifestError(f"{name}: {', '.join(repr(w) for w in stray[:5])} not in {of}")
+
+
+def _short(v: Any) -> str:
+    text = repr(v)
+    return f"{type(v).__name__} {text[:60]}{'...' if len(text) > 60 else ''}"

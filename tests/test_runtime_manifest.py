@@ -1,0 +1,89 @@
+"""rprae_rt.manifest: a bundle's manifest is read field by field, and every bad field is named."""
+
+from __future__ import annotations
+
+import copy
+import json
+from typing import Any
+
+import pytest
+
+import rprae_rt
+from rprae_rt.manifest import FORMAT_VERSION, Manifest, ManifestError
+
+SHIPPED = json.loads((rprae_rt.DEFAULT_BUNDLE / "manifest.json").read_text())
+
+
+def edited(path: str, value: Any) -> dict[str, Any]:
+    """The shipped manifest with the field at `path` ("a:b": key b of field a) set to `value` (None for absent)."""
+    d = copy.deepcopy(SHIPPED)
+    *parents, last = path.split(":")
+    target = d
+    for p in parents:
+        target = target[p]
+    if value is None:
+        del target[last]
+    else:
+        target[last] = value
+    return d
+
+
+def test_the_shipped_manifest_reads_back_unchanged():
+    m = Manifest.from_dict(SHIPPED)
+    assert m.format_version == FORMAT_VERSION and m.words_per_command == 3
+    assert list(m.parts_of_speech) == ["verb", "adjective", "adverb"]
+    assert m.part_of_speech("slowly") == "adverb" and m.part_of_speech("green") == "adjective"
+    assert m.to_dict() == SHIPPED
+
+
+@pytest.mark.parametrize(
+    "path, value, message",
+    [
+        ("format_version", 1, "unknown bundle format version 1"),
+        ("stop_threshold", float("nan"), "stop_threshold must be a probability strictly between 0 and 1, got nan"),
+        ("stop_threshold", 1.0, "stop_threshold must be a probability"),
+        ("stop_threshold", "0.5", "stop_threshold must be a probability"),
+        ("max_steps", 1, "max_steps must be an integer >= 2, got 1"),
+        ("max_steps", True, "max_steps must be an integer"),
+        ("opset", 17.0, "opset must be an integer"),
+        ("files", ["retrofit.onnx"], "files must be a JSON object, got list"),
+        ("files", None, "missing files"),
+        ("files:/etc/passwd", "0" * 64, "files: '/etc/passwd' is not a plain file name in the bundle folder"),
+        ("files:..", "0" * 64, "files: '..' is not a plain file name"),
+        ("files:retrofit.onnx", "abc", r"files\['retrofit.onnx'\] must be a sha256 in 64 lowercase hex digits"),
+        ("groups", None, "missing groups"),
+        ("groups", [], "groups must be a JSON object, got list"),
+        ("groups:push", 3, r"groups\['push'\] must be a non-empty string, got int 3"),
+        ("groups:push", "blue", "groups' values: 'blue' not in parts_of_speech"),
+        ("words", [], "words must be a non-empty list of strings"),
+        ("words", ["push", "push"], "words lists 'push' twice"),
+        ("trained_words", ["push", "zzz"], "trained_words: 'zzz' not in words"),
+        ("bos_eos", [0.0, float("inf")], r"bos_eos\[1\] must be a finite number, got inf"),
+        ("bos_eos", [], "bos_eos is empty"),
+        ("initial_posture", [0.0] * 9, "initial_posture must be 10 numbers, got list"),
+        ("scenes:redyellow", [0.0] * 10, "scenes: key 'redyellow' must be 'left,right' with two of the colors red, green, yellow"),
+        ("scenes:red,blue", [0.0] * 10, "scenes: key 'red,blue' must be"),
+        ("scenes:red,yellow", [0.0] * 3, r"scenes\['red,yellow'\] must be 10 numbers"),
+        ("tokens", ["push", "pull"], "bos_eos_token '<BOS/EOS>' is not one of the tokens"),
+        ("colors", ["red", "blue"], "colors: 'blue' not in parts_of_speech"),
+        ("parts_of_speech:adverb", ["slowly", "push"], "parts_of_speech must list each group once"),
+        ("evaluation", [1], "evaluation must be a JSON object"),
+    ],
+)
+def test_a_bad_field_is_named(path, value, message):
+    with pytest.raises(ManifestError, match=message):
+        Manifest.from_dict(edited(path, value))
+
+
+@pytest.mark.parametrize("value", [None, [], "manifest", 3])
+def test_a_manifest_that_is_not_an_object(value):
+    with pytest.raises(ManifestError, match="must be a JSON object"):
+        Manifest.from_dict(value)
+
+
+def test_deeply_nested_json_is_a_clear_error(tmp_path):
+    bundle = tmp_path / "deep"
+    bundle.mkdir()
+    (bundle / "manifest.json").write_text("[" * 100_000 + "]" * 100_000)
+    with pytest.raises(ValueError, match="manifest.json: not a bundle manifest .JSON nested too deeply."):
+        rprae_rt.load(bundle)
