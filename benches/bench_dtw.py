@@ -4,8 +4,8 @@
     python benches/bench_dtw.py --quick            # tiny random input, seconds (run by the tests)
 
 Prints microseconds per pair (best of several rounds in which rprae_rt and
-dtaidistance take turns; each symmetric matrix counts its n(n-1)/2 pairs) and, for each peer, how many times slower it is
-than rprae_rt computing the same definition (against rprae_rt on one thread
+dtaidistance take turns; each symmetric matrix counts its n(n-1)/2 pairs) and, for each peer, how many times slower
+it is than rprae_rt computing the same definition (against rprae_rt on one thread
 for the single-threaded peers). Peers too slow for the whole matrix are timed on a
 random subset of its pairs (the "pairs" column says how many). Every peer's
 values are checked against rprae_rt's ("max rel err").
@@ -68,7 +68,7 @@ def load(args: argparse.Namespace) -> list[np.ndarray]:
         return [rng.normal(size=(rng.integers(5, 12), 10)).cumsum(0) * 0.05 for _ in range(16)]
     from rprae_rt import nao
 
-    return [r.joints for r in nao.behaviors(args.data)]
+    return [r.joints.astype(np.float64) for r in nao.load(args.data)]  # the peers compute in float64
 
 
 def rprae_tasks(trajs: list[np.ndarray]) -> dict[str, Callable[[], object]]:
@@ -87,7 +87,11 @@ def rprae_tasks(trajs: list[np.ndarray]) -> dict[str, Callable[[], object]]:
 def rprae_in_subprocess(args: argparse.Namespace, threads: int) -> dict[str, float]:
     """rprae_rt's times with `threads` rayon threads (fixed per process)."""
     env = dict(os.environ, RAYON_NUM_THREADS=str(threads))
-    cmd = [sys.executable, __file__, "--only-rprae"] + (["--quick"] if args.quick else []) + (["--data", args.data] if args.data else [])
+    cmd = (
+        [sys.executable, __file__, "--only-rprae"]
+        + (["--quick"] if args.quick else [])
+        + (["--data", args.data] if args.data else [])
+    )
     res = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True)
     return json.loads(res.stdout)
 
@@ -104,9 +108,9 @@ def subset(n: int, count: int, seed: int = 0) -> list[tuple[int, int]]:
 
 def slow_peers(trajs: list[np.ndarray], ours: dict[str, np.ndarray], args: argparse.Namespace) -> list[Row]:
     """The peers too slow to take turns with the others: timed once."""
+    import dtw as dtw_python
     from tslearn.metrics import cdist_dtw
     from tslearn.utils import to_time_series_dataset
-    import dtw as dtw_python
 
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
     from conftest import reference_dtw
@@ -121,7 +125,15 @@ def slow_peers(trajs: list[np.ndarray], ours: dict[str, np.ndarray], args: argpa
     rows.append(Row("tslearn cdist_dtw", SQEUCLID, "1", len(upper[0]), seconds, err, "sqeuclidean float64"))
 
     some = subset(n, args.subset)
-    seconds, vals = best_of(1, lambda: [dtw_python.dtw(trajs[i], trajs[j], dist_method="euclidean", step_pattern="symmetric1", distance_only=True).distance for i, j in some])
+    seconds, vals = best_of(
+        1,
+        lambda: [
+            dtw_python.dtw(
+                trajs[i], trajs[j], dist_method="euclidean", step_pattern="symmetric1", distance_only=True
+            ).distance
+            for i, j in some
+        ],
+    )
     err = rel_err(np.array(vals), np.array([ours["euclidean float64"][i, j] for i, j in some]))
     rows.append(Row("dtw-python dtw(symmetric1)", EUCLID, "1", len(some), seconds, err, "euclidean float64"))
 
@@ -159,7 +171,9 @@ def main() -> None:
     threads = os.cpu_count() or 1
     tasks = rprae_tasks(trajs)
     for parallel in (True, False):
-        tasks[f"dtaidistance {parallel}"] = lambda parallel=parallel: dtw_ndim.distance_matrix_fast(trajs, parallel=parallel)
+        tasks[f"dtaidistance {parallel}"] = lambda parallel=parallel: dtw_ndim.distance_matrix_fast(
+            trajs, parallel=parallel
+        )
     timed = round_robin(args.repeats, tasks)
     ours = {k: np.asarray(m) for k, (_, m) in timed.items() if not k.startswith("dtaidistance")}
     reference = {k: t for k, (t, _) in timed.items()}
@@ -169,33 +183,72 @@ def main() -> None:
     for label, times in ((str(threads), reference), ("1", single)):
         for key in ours:
             local, dtype = key.split()
-            rows.append(Row(f"rprae_rt dtw.matrix {dtype}", EUCLID if local == "euclidean" else SQEUCLID, label, full, times[key]))
+            rows.append(
+                Row(
+                    f"rprae_rt dtw.matrix {dtype}",
+                    EUCLID if local == "euclidean" else SQEUCLID,
+                    label,
+                    full,
+                    times[key],
+                )
+            )
     for parallel in (True, False):
         seconds, m = timed[f"dtaidistance {parallel}"]
         err = rel_err(np.asarray(m)[upper], ours["sqeuclidean float64"][upper])
-        rows.append(Row(f"dtaidistance distance_matrix_fast(parallel={parallel})", SQEUCLID, "all (OpenMP)" if parallel else "1", full, seconds, err, "sqeuclidean float64"))
+        rows.append(
+            Row(
+                f"dtaidistance distance_matrix_fast(parallel={parallel})",
+                SQEUCLID,
+                "all (OpenMP)" if parallel else "1",
+                full,
+                seconds,
+                err,
+                "sqeuclidean float64",
+            )
+        )
     rows += slow_peers(trajs, ours, args)
 
     lengths = [len(t) for t in trajs]
-    print(f"DTW matrix of {n} trajectories (T {min(lengths)}-{max(lengths)}, d {trajs[0].shape[1]}), {full} pairs; "
-          f"rprae_rt SIMD: {dtw.simd_level()}; {os.cpu_count()} CPUs{'; QUICK (random data)' if args.quick else ''}")
+    print(
+        f"DTW matrix of {n} trajectories (T {min(lengths)}-{max(lengths)}, d {trajs[0].shape[1]}), {full} pairs; "
+        f"rprae_rt SIMD: {dtw.simd_level()}; {os.cpu_count()} CPUs{'; QUICK (random data)' if args.quick else ''}"
+    )
     print()
-    print(f"| {'implementation':<55} | {'definition':<24} | {'threads':<12} | {'pairs':>6} | {'us/pair':>8} | {'x rprae_rt':>10} | {'max rel err':>11} |")
+    print(
+        f"| {'implementation':<55} | {'definition':<24} | {'threads':<12} | {'pairs':>6} "
+        f"| {'us/pair':>8} | {'x rprae_rt':>10} | {'max rel err':>11} |"
+    )
     print(f"|{'-' * 57}|{'-' * 26}|{'-' * 14}|{'-' * 8}|{'-' * 10}|{'-' * 12}|{'-' * 13}|")
     for r in rows:
         ours_time = (single if r.threads == "1" else reference)[r.ours_key] if r.ours_key else None
         ratio = f"{r.seconds / r.pairs / (ours_time / full):.1f}" if ours_time else ""
         err = f"{r.max_rel_err:.1e}" if r.max_rel_err is not None else ""
-        print(f"| {r.name:<55} | {r.definition:<24} | {r.threads:<12} | {r.pairs:>6} | {r.us_per_pair:>8.3f} | {ratio:>10} | {err:>11} |")
+        print(
+            f"| {r.name:<55} | {r.definition:<24} | {r.threads:<12} | {r.pairs:>6} | {r.us_per_pair:>8.3f} "
+            f"| {ratio:>10} | {err:>11} |"
+        )
     dtai = timed["dtaidistance True"][0] / full * 1e6
     print()
     dtai_serial = timed["dtaidistance False"][0] / full * 1e6
-    print(f"Targets: rprae_rt with {threads} threads against dtaidistance parallel=True (and with 1 thread against parallel=False):")
-    for key, target in (("euclidean float64", 3), ("sqeuclidean float64", 5), ("sqeuclidean float32", 10), ("euclidean float32", 10)):
+    print(
+        f"Targets: rprae_rt with {threads} threads against dtaidistance parallel=True "
+        "(and with 1 thread against parallel=False):"
+    )
+    for key, target in (
+        ("euclidean float64", 3),
+        ("sqeuclidean float64", 5),
+        ("sqeuclidean float32", 10),
+        ("euclidean float32", 10),
+    ):
         speedup = dtai / (reference[key] / full * 1e6)
         serial = dtai_serial / (single[key] / full * 1e6)
-        print(f"  {key:<20} {speedup:5.1f}x (target {target}x: {'met' if speedup >= target else 'NOT met'}); 1 thread {serial:.1f}x")
-    print(f"rprae_rt with {threads} threads against 1: " + ", ".join(f"{k} {single[k] / reference[k]:.2f}x" for k in ours))
+        print(
+            f"  {key:<20} {speedup:5.1f}x (target {target}x: {'met' if speedup >= target else 'NOT met'}); "
+            f"1 thread {serial:.1f}x"
+        )
+    print(
+        f"rprae_rt with {threads} threads against 1: " + ", ".join(f"{k} {single[k] / reference[k]:.2f}x" for k in ours)
+    )
 
 
 if __name__ == "__main__":

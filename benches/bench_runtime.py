@@ -47,7 +47,10 @@ def main() -> None:
     ap.add_argument("--calls", type=int, default=2000)
     args = ap.parse_args()
 
-    import_s = min(float(fresh("import time; t = time.perf_counter(); import rprae_rt; print(time.perf_counter() - t)")) for _ in range(5))
+    import_s = min(
+        float(fresh("import time; t = time.perf_counter(); import rprae_rt; print(time.perf_counter() - t)"))
+        for _ in range(5)
+    )
     rss = fresh(
         f"import resource, rprae_rt; m = rprae_rt.load({args.bundle!r}); m.act({COMMAND!r}); "
         "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)"
@@ -85,7 +88,10 @@ def main() -> None:
     print()
     print(f"import rprae_rt: {import_s:.3f} s (best of 5 fresh interpreters; target <= 0.3 s)")
     print(f"resident memory after the first act(): {float(rss):.0f} MiB (max RSS)")
-    print(f"targets: p50 <= 1 ms: {'met' if o50 <= 1 else 'NOT met'}; >= 10x torch eager: {'met' if t50 / o50 >= 10 else 'NOT met'} ({t50 / o50:.1f}x)")
+    print(
+        f"targets: p50 <= 1 ms: {'met' if o50 <= 1 else 'NOT met'}; >= 10x torch eager: "
+        f"{'met' if t50 / o50 >= 10 else 'NOT met'} ({t50 / o50:.1f}x)"
+    )
 
 
 if __name__ == "__main__":

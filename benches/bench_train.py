@@ -23,7 +23,8 @@ os.environ.setdefault("KINETO_LOG_LEVEL", "5")  # the profiler's own start/stop 
 import torch  # noqa: E402
 from torch.profiler import ProfilerActivity, profile  # noqa: E402
 
-from rprae_train import config, data, embeddings, train  # noqa: E402
+from rprae_rt import nao  # noqa: E402
+from rprae_train import config, embeddings, train  # noqa: E402
 
 PARTS = ("batch", "description forward", "action forward", "binding forward", "backward", "optimizer")
 
@@ -51,22 +52,40 @@ def measure(preset: str, threads: int, sequences, emb, iterations: int) -> dict[
     with profile(activities=[ProfilerActivity.CPU]) as prof:
         _timed(t, ae_at, 1)
     parts = {e.key: e.cpu_time_total / 1000 for e in prof.key_averages() if e.key in PARTS}
-    return {"ae": ae, "rf": rf, "ms": share * ae + (1 - share) * rf, **{k: parts.get(k, 0.0) for k in PARTS}, "iterations": cfg.iterations}
+    return {
+        "ae": ae,
+        "rf": rf,
+        "ms": share * ae + (1 - share) * rf,
+        **{k: parts.get(k, 0.0) for k in PARTS},
+        "iterations": cfg.iterations,
+    }
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--data", default=os.environ.get("RPRAE_DATA", str(Path(__file__).resolve().parents[2] / "shared" / "datasets" / "prae_nao")))
+    ap.add_argument(
+        "--data",
+        default=os.environ.get(
+            "RPRAE_DATA", str(Path(__file__).resolve().parents[2] / "shared" / "datasets" / "prae_nao")
+        ),
+    )
     ap.add_argument("--presets", default="tiny,cpu,paper")
     ap.add_argument("--threads", default="1,2")
     ap.add_argument("--quick", action="store_true")
     args = ap.parse_args()
     presets = ["tiny"] if args.quick else args.presets.split(",")
     threads = [1] if args.quick else [int(t) for t in args.threads.split(",")]
-    sequences, emb = data.load(args.data), embeddings.load()
-    print(f"rPRAE training iteration on the NAO data (fold 1, batch per preset, GloVe 6B 50d); torch {torch.__version__}, {os.cpu_count()} CPUs")
+    sequences, emb = nao.load(args.data), embeddings.load()
+    print(
+        "rPRAE training iteration on the NAO data (fold 1, batch per preset, GloVe 6B "
+        f"50d); torch {torch.__version__}, {os.cpu_count()} CPUs"
+    )
     print()
-    print("| preset | threads | ms autoencoder it. | ms retrofit it. | ms mean (Algorithm 1) | " + " | ".join(PARTS) + " | one rPRAE fold |")
+    print(
+        "| preset | threads | ms autoencoder it. | ms retrofit it. | ms mean (Algorithm 1) | "
+        + " | ".join(PARTS)
+        + " | one rPRAE fold |"
+    )
     print("|---|---|---|---|---|" + "---|" * len(PARTS) + "---|")
     for name in presets:
         for th in threads:
@@ -76,8 +95,12 @@ def main() -> None:
             parts = " | ".join(f"{r[k]:.1f}" for k in PARTS)
             print(f"| {name} | {th} | {r['ae']:.1f} | {r['rf']:.1f} | {r['ms']:.1f} | {parts} | {fold_min:.1f} min |")
     print()
-    print("Parts are milliseconds of one profiled autoencoder iteration (profiling adds a little). A retrofit iteration")
-    print("skips the action decoder (its losses do not reach the retrofit layer). PRAE runs autoencoder iterations only.")
+    print(
+        "Parts are milliseconds of one profiled autoencoder iteration (profiling adds a little). A retrofit iteration"
+    )
+    print(
+        "skips the action decoder (its losses do not reach the retrofit layer). PRAE runs autoencoder iterations only."
+    )
 
 
 if __name__ == "__main__":

@@ -32,7 +32,7 @@ def nao_data() -> Path:
 
 @pytest.fixture(scope="session")
 def nao_behaviors(nao_data: Path) -> list[nao.Recording]:
-    return nao.behaviors(nao_data)
+    return nao.load(nao_data)
 
 
 def reference_dtw(x: np.ndarray, y: np.ndarray, local: str = "euclidean", window: int | None = None) -> float:
@@ -53,11 +53,12 @@ def reference_dtw(x: np.ndarray, y: np.ndarray, local: str = "euclidean", window
 @pytest.fixture(scope="session")
 def tiny_bundle(nao_data, tmp_path_factory) -> tuple[Path, Path]:
     """(checkpoint, bundle folder): a tiny rPRAE trained a few iterations on fold 2 of the real data, exported."""
-    from rprae_train import checkpoint, config, data, embeddings, export, train
+    from rprae_rt import nao
+    from rprae_train import checkpoint, config, embeddings, export, train
 
     root = tmp_path_factory.mktemp("bundle")
     emb = embeddings.load()
-    sequences = data.load(nao_data)
+    sequences = nao.load(nao_data)
     t = train.Trainer(train.Run("rprae", config.preset("tiny", embed_dim=emb.dim), 2, 0, emb), sequences)
     for _ in range(5):
         t.step()

@@ -6,8 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rprae_train.data import ARRANGEMENTS, LANGUAGE_COLUMNS
-from rprae_rt.nao import movement
+from rprae_rt.nao import ARRANGEMENTS, LANGUAGE_COLUMNS, movement
 
 TEST_PATTERNS = {2, 6, 9, 14, 17, 25, 31, 33, 34, 38, 40, 41, 42, 43, 44, 45, 48, 58}
 

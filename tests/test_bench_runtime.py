@@ -14,7 +14,12 @@ BENCH = Path(__file__).resolve().parents[1] / "benches" / "bench_runtime.py"
 @pytest.mark.nao
 def test_bench_prints_both_rows_and_the_targets(tiny_bundle):
     ckpt, bundle = tiny_bundle
-    res = subprocess.run([sys.executable, str(BENCH), "--checkpoint", str(ckpt), "--bundle", str(bundle), "--calls", "50"], capture_output=True, text=True, timeout=300)
+    res = subprocess.run(
+        [sys.executable, str(BENCH), "--checkpoint", str(ckpt), "--bundle", str(bundle), "--calls", "50"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert res.returncode == 0, res.stderr
     assert "| rprae_rt (onnxruntime) |" in res.stdout and "| PyTorch eager, no_grad |" in res.stdout
     assert "import rprae_rt:" in res.stdout and "targets: p50 <= 1 ms" in res.stdout

@@ -13,7 +13,9 @@ BENCH = Path(__file__).resolve().parents[1] / "benches" / "bench_train.py"
 
 @pytest.mark.nao
 def test_quick_bench_prints_a_row_with_every_part(nao_data):
-    res = subprocess.run([sys.executable, str(BENCH), "--quick", "--data", str(nao_data)], capture_output=True, text=True, timeout=300)
+    res = subprocess.run(
+        [sys.executable, str(BENCH), "--quick", "--data", str(nao_data)], capture_output=True, text=True, timeout=300
+    )
     assert res.returncode == 0, res.stderr
     rows = [line for line in res.stdout.splitlines() if line.startswith("| tiny |")]
     assert len(rows) == 1

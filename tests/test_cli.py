@@ -8,6 +8,8 @@ import sys
 
 import pytest
 
+import fake_nao
+
 
 def rprae(*args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, "-m", "rprae_rt.cli", *args], capture_output=True, text=True, timeout=120)
@@ -41,7 +43,11 @@ def test_act_and_describe_with_a_bundle(tiny_bundle, tmp_path):
     assert (tmp_path / "act.png").stat().st_size > 1000
     res = rprae("act", "shove reddish speedily", "--bundle", bundle, "--scene", "green,red", "--json")
     out = json.loads(res.stdout)
-    assert out["steps"] == len(out["joints"]) and [g["word"] for g in out["grounding"]] == ["shove", "reddish", "speedily"]
+    assert out["steps"] == len(out["joints"]) and [g["word"] for g in out["grounding"]] == [
+        "shove",
+        "reddish",
+        "speedily",
+    ]
     np.save(tmp_path / "a.npy", np.array(out["joints"]))
     res = rprae("describe", str(tmp_path / "a.npy"), "--bundle", bundle, "--scene", "green,red")
     assert res.returncode == 0 and len(res.stdout.split()) <= 4
@@ -71,21 +77,30 @@ def one_line_error(res: subprocess.CompletedProcess[str], message: str) -> None:
 
 def test_dtw_needs_two_recordings_and_names_a_bad_file(tmp_path):
     session = tmp_path / "behavior_train" / "171107"
-    session.mkdir(parents=True)
-    (session / "target000000.txt").write_text(" ".join(["0.1"] * 10) + "\n")
-    one_line_error(rprae("dtw", "--data", str(tmp_path)), "behavior_test is missing: the PRAE layout has behavior_train/ and behavior_test/")
+    fake_nao.write(tmp_path, patterns=(0,), sessions=("171107",))
+    one_line_error(
+        rprae("dtw", "--data", str(tmp_path)),
+        "behavior_test: missing .the PRAE layout has behavior_train/ and behavior_test/.",
+    )
     (tmp_path / "behavior_test").mkdir()
     one_line_error(rprae("dtw", "--data", str(tmp_path)), "rprae dtw compares recordings with each other: .* has 1")
     (session / "target000001.txt").write_text("")
-    one_line_error(rprae("dtw", "--data", str(tmp_path)), "target000001.txt: must be a T x 10 matrix")
+    one_line_error(rprae("dtw", "--data", str(tmp_path)), "target000001.txt: empty")
 
 
 @pytest.mark.nao
 def test_act_plot_must_name_a_png_file(tiny_bundle, tmp_path):
     bundle = str(tiny_bundle[1])
-    one_line_error(rprae("act", "push red fast", "--bundle", bundle, "--plot", str(tmp_path)), "is a folder; give the PNG file to write")
-    one_line_error(rprae("act", "push red fast", "--bundle", bundle, "--plot", str(tmp_path / "a.jpg")), "must end in .png")
-    one_line_error(rprae("act", "push red fast", "--bundle", bundle, "--plot", str(tmp_path / "no" / "a.png")), "no folder")
+    one_line_error(
+        rprae("act", "push red fast", "--bundle", bundle, "--plot", str(tmp_path)),
+        "is a folder; give the PNG file to write",
+    )
+    one_line_error(
+        rprae("act", "push red fast", "--bundle", bundle, "--plot", str(tmp_path / "a.jpg")), "must end in .png"
+    )
+    one_line_error(
+        rprae("act", "push red fast", "--bundle", bundle, "--plot", str(tmp_path / "no" / "a.png")), "no folder"
+    )
     assert list(tmp_path.iterdir()) == []
 
 
@@ -102,7 +117,9 @@ def test_errors_from_onnxruntime_are_one_line(tiny_bundle, tmp_path):
     manifest = json.loads((broken / "manifest.json").read_text())
     manifest["files"]["retrofit.onnx"] = bundle_files.sha256(broken / "retrofit.onnx")
     (broken / "manifest.json").write_text(json.dumps(manifest))
-    one_line_error(rprae("act", "push red fast", "--bundle", str(broken)), "rprae: error: .*(Protobuf|protobuf|ONNX|onnx)")
+    one_line_error(
+        rprae("act", "push red fast", "--bundle", str(broken)), "rprae: error: .*(Protobuf|protobuf|ONNX|onnx)"
+    )
 
 
 @pytest.mark.parametrize(

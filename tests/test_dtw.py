@@ -9,8 +9,9 @@ import time
 import numpy as np
 import pytest
 
-from conftest import reference_dtw
 from rprae_rt import dtw
+
+from conftest import reference_dtw
 
 rng = np.random.default_rng(0)
 

@@ -10,8 +10,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import reference_dtw
 from rprae_rt import dtw
+
+from conftest import reference_dtw
 
 dtw_python = pytest.importorskip("dtw", reason="dtw-python is a test dependency")
 from dtaidistance import dtw_ndim  # noqa: E402
@@ -27,14 +28,16 @@ def dtw_python_symmetric1(x: np.ndarray, y: np.ndarray) -> float:
 def random_pairs(count: int, seed: int) -> list[tuple[np.ndarray, np.ndarray]]:
     rng = np.random.default_rng(seed)
     d = 4
-    return [(rng.normal(size=(rng.integers(2, 40), d)), rng.normal(size=(rng.integers(2, 40), d))) for _ in range(count)]
+    return [
+        (rng.normal(size=(rng.integers(2, 40), d)), rng.normal(size=(rng.integers(2, 40), d))) for _ in range(count)
+    ]
 
 
 @pytest.fixture(scope="module")
 def nao_sample(nao_behaviors) -> list[tuple[np.ndarray, np.ndarray]]:
     """60 pairs of real trajectories: same pattern other session, other patterns, slow against fast."""
     rng = np.random.default_rng(1)
-    joints = [r.joints for r in nao_behaviors]
+    joints = [r.joints.astype(np.float64) for r in nao_behaviors]  # the peers compute in float64
     idx = rng.choice(len(joints), size=(60, 2))
     return [(joints[i], joints[j]) for i, j in idx]
 
@@ -75,7 +78,7 @@ def test_sqeuclidean_matches_dtaidistance_and_tslearn_on_nao(nao_sample):
 
 @pytest.mark.nao
 def test_nao_matrix_matches_dtaidistance_matrix(nao_behaviors):
-    series = [r.joints for r in nao_behaviors[::4]]
+    series = [r.joints.astype(np.float64) for r in nao_behaviors[::4]]
     ours = dtw.matrix(series, local="sqeuclidean")
     theirs = dtw_ndim.distance_matrix_fast(series)
     upper = np.triu_indices(len(series), k=1)

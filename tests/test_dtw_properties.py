@@ -7,8 +7,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from conftest import reference_dtw
 from rprae_rt import dtw
+
+from conftest import reference_dtw
 
 CASES = 500
 DIM = st.integers(1, 4)

@@ -1,4 +1,5 @@
-"""export/to_onnx.py and rprae_train.export: the bundle's graphs agree with the PyTorch model on all 432 NAO sequences."""
+"""export/to_onnx.py and rprae_train.export: the bundle's graphs agree with the
+PyTorch model on all 432 NAO sequences."""
 
 from __future__ import annotations
 
@@ -12,7 +13,8 @@ import onnxruntime as ort
 import pytest
 import torch
 
-from rprae_train import checkpoint, data
+from rprae_rt import nao
+from rprae_train import checkpoint
 from rprae_train.model import BOS_EOS_ID
 from rprae_train.synonyms import GROUPS, TOKENS
 
@@ -27,7 +29,7 @@ def session(bundle: Path, name: str) -> ort.InferenceSession:
 def test_parity_with_pytorch_on_all_nao_sequences(tiny_bundle, nao_data):
     ckpt, bundle = tiny_bundle
     model, _ = checkpoint.load_model(ckpt)
-    seqs = data.load(nao_data)
+    seqs = nao.load(nao_data)
     lengths = torch.tensor([len(s.joints) for s in seqs])
     joints = torch.zeros(len(seqs), int(lengths.max()), 10)
     for k, s in enumerate(seqs):
@@ -41,17 +43,23 @@ def test_parity_with_pytorch_on_all_nao_sequences(tiny_bundle, nao_data):
         acted, steps = model.act(z_dsc, joints[:, 0], images)
         table = model.token_vectors
 
-    o_z_act = session(bundle, "action_encoder.onnx").run(None, {"joints": joints.numpy(), "image": images.numpy(), "lengths": lengths.numpy()})[0]
+    o_z_act = session(bundle, "action_encoder.onnx").run(
+        None, {"joints": joints.numpy(), "image": images.numpy(), "lengths": lengths.numpy()}
+    )[0]
     np.testing.assert_allclose(o_z_act, z_act.numpy(), atol=TOL, rtol=0)
     o_said = session(bundle, "description_decoder.onnx").run(None, {"z": z_act.numpy()})[0]
     np.testing.assert_array_equal(o_said, said.numpy())
 
     bos = torch.full((len(seqs), 1), BOS_EOS_ID)
     raw = table[torch.cat([bos, ids, bos], dim=1)].numpy()  # (B, 5, E) pre-trained vectors
-    embedded = session(bundle, "retrofit.onnx").run(None, {"vectors": raw.reshape(-1, raw.shape[-1])})[0].reshape(raw.shape)
+    embedded = (
+        session(bundle, "retrofit.onnx").run(None, {"vectors": raw.reshape(-1, raw.shape[-1])})[0].reshape(raw.shape)
+    )
     o_z_dsc = session(bundle, "description_encoder.onnx").run(None, {"words": embedded})[0]
     np.testing.assert_allclose(o_z_dsc, z_dsc.numpy(), atol=TOL, rtol=0)
-    o_joints, o_stop = session(bundle, "action_decoder.onnx").run(None, {"z": z_dsc.numpy(), "start": joints[:, 0].numpy(), "image": images.numpy()})
+    o_joints, o_stop = session(bundle, "action_decoder.onnx").run(
+        None, {"z": z_dsc.numpy(), "start": joints[:, 0].numpy(), "image": images.numpy()}
+    )
     np.testing.assert_allclose(o_joints, acted.numpy(), atol=TOL, rtol=0)
     from rprae_rt.model import _length
 
@@ -64,15 +72,35 @@ def test_manifest_lists_every_file_with_its_checksum(tiny_bundle):
     assert manifest["format_version"] == 2 and manifest["opset"] == 17
     assert set(manifest["files"]) == {p.name for p in bundle.iterdir()} - {"manifest.json"}
     assert manifest["words"][:40] == [w for ws in GROUPS.values() for w in ws] and len(manifest["words"]) == 340
-    assert set(manifest["scenes"]) == {"red,yellow", "green,red", "yellow,green", "yellow,red", "red,green", "green,yellow"}
+    assert set(manifest["scenes"]) == {
+        "red,yellow",
+        "green,red",
+        "yellow,green",
+        "yellow,red",
+        "red,green",
+        "green,yellow",
+    }
     assert manifest["training"]["fold"] == 2 and list(manifest["parts_of_speech"]) == ["verb", "adjective", "adverb"]
     assert "shove" not in manifest["trained_words"] and "push" in manifest["trained_words"]
 
 
-def test_export_script_refuses_a_missing_checkpoint(tmp_path):
-    script = Path(__file__).resolve().parents[1] / "export" / "to_onnx.py"
-    res = subprocess.run([sys.executable, str(script), "--checkpoint", str(tmp_path / "none.pt"), "--out", str(tmp_path / "b")], capture_output=True, text=True)
-    assert res.returncode == 2 and "checkpoint not found" in res.stderr
+@pytest.mark.parametrize("command", [["export/to_onnx.py"], ["-m", "rprae_rt.cli", "export"]])
+def test_the_export_script_and_command_refuse_a_missing_checkpoint(tmp_path, command):
+    repo = Path(__file__).resolve().parents[1]
+    args = ["--checkpoint", str(tmp_path / "none.pt"), "--out", str(tmp_path / "b")]
+    res = subprocess.run([sys.executable, *command, *args], capture_output=True, text=True, cwd=repo)
+    assert res.returncode == 2 and res.stderr.startswith("rprae: error: ") and "checkpoint not found" in res.stderr
+    assert not (tmp_path / "b").exists()
+
+
+def test_a_checkpoint_that_stores_its_scenes_exports_without_the_dataset(tiny_bundle, tmp_path):
+    from rprae_train import embeddings, export
+
+    ckpt, bundle = tiny_bundle
+    manifest = export.export_bundle(ckpt, embeddings.load(), None, tmp_path / "b", n_frequent=300)
+    with_data, without = json.loads((bundle / "manifest.json").read_text()), json.loads(manifest.read_text())
+    assert without["scenes"] == with_data["scenes"] and without["initial_posture"] == with_data["initial_posture"]
+    assert without["files"] == with_data["files"]
 
 
 def test_manifest_evaluation_is_computed_on_the_bundle_and_agrees_with_the_checkpoint(tiny_bundle, nao_data, tmp_path):
@@ -83,7 +111,7 @@ def test_manifest_evaluation_is_computed_on_the_bundle_and_agrees_with_the_check
     ckpt, bundle = tiny_bundle
     copy = tmp_path / "bundle"
     shutil.copytree(bundle, copy)
-    seqs = data.load(nao_data)
+    seqs = nao.load(nao_data)
     stored = export.add_evaluation(copy / "manifest.json", seqs)
     assert json.loads((copy / "manifest.json").read_text())["evaluation"] == stored
     assert stored["fold"] == 2 and stored["actions_trained_on"] == "train"

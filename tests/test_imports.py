@@ -1,20 +1,85 @@
-"""The layout's promise: the runtime imports neither the training package nor torch."""
+"""The layout's promise: the runtime imports neither the training package nor
+torch, and no module imports itself back."""
 
 from __future__ import annotations
 
+import ast
 import subprocess
 import sys
+from pathlib import Path
 
-RUNTIME = ["rprae_rt", "rprae_rt.dtw", "rprae_rt.trajectory", "rprae_rt.nao", "rprae_rt.cli", "rprae_rt.bundle", "rprae_rt.model"]
+PYTHON = Path(__file__).resolve().parents[1] / "python"
+RUNTIME = [
+    "rprae_rt",
+    "rprae_rt.dtw",
+    "rprae_rt.trajectory",
+    "rprae_rt.nao",
+    "rprae_rt.cli",
+    "rprae_rt.bundle",
+    "rprae_rt.model",
+    "rprae_rt.manifest",
+]
+
+
+def import_graph() -> dict[str, set[str]]:
+    """Module -> the project modules it imports anywhere in its body (function-level imports included)."""
+    modules = {".".join(p.relative_to(PYTHON).with_suffix("").parts): p for p in PYTHON.glob("rprae_*/*.py")}
+    graph: dict[str, set[str]] = {}
+    for name, path in modules.items():
+        deps = set()
+        for node in ast.walk(ast.parse(path.read_text())):
+            if (
+                isinstance(node, ast.ImportFrom)
+                and node.module
+                and node.module.split(".")[0] in ("rprae_rt", "rprae_train")
+            ):
+                deps |= {f"{node.module}.{a.name}" for a in node.names if f"{node.module}.{a.name}" in modules} or {
+                    node.module
+                }
+            elif isinstance(node, ast.Import):
+                deps |= {a.name for a in node.names if a.name in modules}
+        graph[name] = {d for d in deps if d in modules and d != name and not d.endswith("__init__")}
+    return graph
+
+
+def test_no_module_imports_one_that_imports_it_back():
+    graph = import_graph()
+    assert {"rprae_train.plan", "rprae_train.report", "rprae_train.reproduce"} <= set(graph)
+
+    def reaches(start: str, goal: str, seen: set[str]) -> bool:
+        return any(d == goal or (d not in seen and not seen.add(d) and reaches(d, goal, seen)) for d in graph[start])
+
+    circles = sorted(m for m in graph if reaches(m, m, set()))
+    assert circles == []
+    assert not any(d.startswith("rprae_train") for m, deps in graph.items() if m.startswith("rprae_rt") for d in deps)
 
 
 def test_runtime_imports_no_training_code_and_no_torch():
-    code = f"import sys\nfor m in {RUNTIME!r}: __import__(m)\nprint(sorted(m for m in sys.modules if m.split('.')[0] in ('torch', 'rprae_train')))"
+    code = (
+        f"import sys\nfor m in {RUNTIME!r}: __import__(m)\nprint(sorted(m for m in sys.modules "
+        "if m.split('.')[0] in ('torch', 'rprae_train')))"
+    )
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert res.stdout.strip() == "[]"
 
 
-def test_training_package_ships_in_the_same_distribution():
-    import rprae_train
+def test_rprae_act_imports_no_torch_and_finds_the_training_commands(tmp_path):
+    code = """
+import sys
+from rprae_rt import cli
+assert cli.main(["act", "push red fast", "--json"]) == 0
+print(sorted(m for m in sys.modules if m.split('.')[0] == 'torch'))
+"""
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert res.stdout.strip().splitlines()[-1] == "[]"
+    usage = subprocess.run(
+        [sys.executable, "-m", "rprae_rt.cli", "--help"], capture_output=True, text=True, check=True
+    ).stdout
+    assert all(verb in usage for verb in ("act", "describe", "dtw", "train", "evaluate", "reproduce", "export"))
 
-    assert rprae_train.__doc__
+
+def test_training_package_ships_in_the_same_distribution_and_registers_its_commands():
+    from importlib.metadata import distribution
+
+    commands = {e.name: e.value for e in distribution("rprae").entry_points if e.group == "rprae.commands"}
+    assert commands == {c: f"rprae_train.cli:register_{c}" for c in ("train", "evaluate", "reproduce", "export")}

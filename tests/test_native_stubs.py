@@ -16,5 +16,17 @@ def test_stubs_match_the_compiled_module():
 
 
 def test_packages_type_check():
-    res = subprocess.run([sys.executable, "-m", "mypy", "--config-file", str(REPO / "pyproject.toml"), str(PYTHON / "rprae_rt"), str(PYTHON / "rprae_train")], capture_output=True, text=True)
+    res = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "mypy",
+            "--config-file",
+            str(REPO / "pyproject.toml"),
+            str(PYTHON / "rprae_rt"),
+            str(PYTHON / "rprae_train"),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert res.returncode == 0, res.stdout + res.stderr

@@ -15,3 +15,10 @@ def test_ci_runs_exactly_the_readme_test_command():
     ci = [line for line in (REPO / ".ci" / "run").read_text().splitlines() if line and not line.startswith("#")]
     assert ci[-1] == test
     assert install.split(" && ")[0] in " ".join(ci).replace("python -m pip install --quiet", "pip install")
+
+
+def test_every_relative_link_in_the_docs_resolves():
+    for doc in [REPO / "README.md", *(REPO / "docs").rglob("*.md")]:
+        for target in re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", doc.read_text()):
+            if not re.match(r"[a-z]+://", target):
+                assert (doc.parent / target).exists(), f"{doc.relative_to(REPO)} links {target}"

@@ -41,13 +41,21 @@ def test_act_works_right_after_install():
 def test_a_command_with_words_never_paired_with_actions_is_grounded():
     a = rprae_rt.act("thrust cardinal swiftly", scene=("red", "green"))
     trained = set(default.model().manifest.trained_words)
-    assert [g.word for g in a.grounding] == ["thrust", "cardinal", "swiftly"] and all(g.nearest in trained for g in a.grounding)
-    unknown = rprae_rt.act("shove crimson swiftly", scene=("red", "green"))  # crimson: outside Table I, in the embeddings table
+    assert [g.word for g in a.grounding] == ["thrust", "cardinal", "swiftly"] and all(
+        g.nearest in trained for g in a.grounding
+    )
+    unknown = rprae_rt.act(
+        "shove crimson swiftly", scene=("red", "green")
+    )  # crimson: outside Table I, in the embeddings table
     assert [default.model().manifest.groups[g.nearest] for g in unknown.grounding] == ["push", "red", "fast"]
 
 
 def test_a_word_that_reads_as_another_part_of_speech_is_refused():
-    with pytest.raises(ValueError, match="'hastily' is in the adverb slot but reads as the adjective 'red' .its nearest trained word is 'flaming'."):
+    with pytest.raises(
+        ValueError,
+        match="'hastily' is in the adverb slot but reads as the adjective 'red' .its nearest "
+        "trained word is 'flaming'.",
+    ):
         rprae_rt.act("shove crimson hastily", scene=("red", "green"))
 
 
@@ -80,17 +88,31 @@ def test_every_seen_word_command_moves_the_right_arm_the_right_way_at_the_right_
     ]
     assert np.mean(achieved) >= 0.95, [c[1:] for c, ok in zip(commands, achieved) if not ok]
     still = [metrics.still_arm_motion(a.joints, arm) for a, (_, _, (_, arm, _)) in zip(actions, commands)]
-    assert np.mean(still) < 0.1 and max(still) < 0.2  # the other arm stays nearly still (recordings: ~0.02; 0.064 / 0.12 measured)
+    assert (
+        np.mean(still) < 0.1 and max(still) < 0.2
+    )  # the other arm stays nearly still (recordings: ~0.02; 0.064 / 0.12 measured)
 
 
 def test_describe_of_act_names_the_commands_groups():
     groups = default.model().manifest.groups
     commands = list(seen_word_commands())
     named = [
-        [groups.get(w) for w in rprae_rt.describe(rprae_rt.act(text, scene=scene).joints, scene=scene).split()] == text.split()
+        [groups.get(w) for w in rprae_rt.describe(rprae_rt.act(text, scene=scene).joints, scene=scene).split()]
+        == text.split()
         for scene, text, _ in commands
     ]
     assert np.mean(named) >= 0.95, [c[1] for c, ok in zip(commands, named) if not ok]
+
+
+@pytest.mark.nao
+def test_describe_of_every_recording_names_its_description_groups(nao_behaviors):
+    groups = default.model().manifest.groups
+
+    def names_its_groups(r) -> bool:
+        words = rprae_rt.describe(r.joints, scene=(r.left_color, r.right_color)).split()
+        return [groups.get(w) for w in words] == list(r.groups)
+
+    assert np.mean([names_its_groups(r) for r in nao_behaviors]) >= 0.95  # the shipped model: 100% measured
 
 
 def test_bundle_argument_takes_a_path_or_a_model(tiny_bundle):
@@ -116,7 +138,12 @@ def test_default_act_and_describe_need_no_torch():
 
 
 def test_cli_act_uses_the_default_model():
-    out = subprocess.run([sys.executable, "-m", "rprae_rt.cli", "act", "push red fast", "--json"], capture_output=True, text=True, timeout=120)
+    out = subprocess.run(
+        [sys.executable, "-m", "rprae_rt.cli", "act", "push red fast", "--json"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert out.returncode == 0, out.stderr
     result = json.loads(out.stdout)
     assert result["words"] == ["push", "red", "fast"] and len(result["joints"]) == result["steps"]

@@ -61,7 +61,11 @@ def test_the_shipped_manifest_reads_back_unchanged():
         ("bos_eos", [0.0, float("inf")], r"bos_eos\[1\] must be a finite number, got inf"),
         ("bos_eos", [], "bos_eos is empty"),
         ("initial_posture", [0.0] * 9, "initial_posture must be 10 numbers, got list"),
-        ("scenes:redyellow", [0.0] * 10, "scenes: key 'redyellow' must be 'left,right' with two of the colors red, green, yellow"),
+        (
+            "scenes:redyellow",
+            [0.0] * 10,
+            "scenes: key 'redyellow' must be 'left,right' with two of the colors red, green, yellow",
+        ),
         ("scenes:red,blue", [0.0] * 10, "scenes: key 'red,blue' must be"),
         ("scenes:red,yellow", [0.0] * 3, r"scenes\['red,yellow'\] must be 10 numbers"),
         ("tokens", ["push", "pull"], "bos_eos_token '<BOS/EOS>' is not one of the tokens"),

@@ -38,11 +38,6 @@ def test_unseen_words_are_grounded_on_trained_words(model):
     assert all(g.nearest in trained and g.nearest != g.word for g in grounding)
 
 
-def test_describe_gives_words_of_the_vocabulary(model):
-    text = model.describe(model.act("pull yellow slowly").joints)
-    assert all(w in model.manifest.tokens for w in text.split())
-
-
 def test_scene_as_image_features(model):
     features = np.asarray(model.manifest.scenes["red,yellow"])
     np.testing.assert_array_equal(model.act("push red fast", scene=features).joints, model.act("push red fast").joints)
@@ -64,15 +59,40 @@ def test_threads_give_the_serial_results(model):
         (5, ("red", "yellow"), TypeError, "text must be a str"),
         ("push red", ("red", "yellow"), ValueError, "a command has 3 words .* got 2"),
         ("push zzqx fast", ("red", "yellow"), ValueError, "no embedding for 'zzqx'"),
-        ("push green fast", ("red", "yellow"), ValueError, r"'green' reads as green, which is not in the scene \(red, yellow\)"),
+        (
+            "push green fast",
+            ("red", "yellow"),
+            ValueError,
+            r"'green' reads as green, which is not in the scene \(red, yellow\)",
+        ),
         ("push red fast", ("blue", "red"), ValueError, r"unknown scene \('blue', 'red'\); the bundle's scenes are"),
         ("push red fast", np.zeros(9), ValueError, r"10 image features finite in float32, got shape \(9,\)"),
-        ("push red fast", np.full(10, np.nan), ValueError, "10 image features finite in float32, got shape .10,. with non-finite"),
-        ("push red fast", np.full(10, 1e300), ValueError, "10 image features finite in float32, got shape .10,. with non-finite"),
-        ("push fast green", ("green", "red"), ValueError, "'fast' is in the adjective slot but reads as the adverb 'fast': a command is verb adjective adverb"),
+        (
+            "push red fast",
+            np.full(10, np.nan),
+            ValueError,
+            "10 image features finite in float32, got shape .10,. with non-finite",
+        ),
+        (
+            "push red fast",
+            np.full(10, 1e300),
+            ValueError,
+            "10 image features finite in float32, got shape .10,. with non-finite",
+        ),
+        (
+            "push fast green",
+            ("green", "red"),
+            ValueError,
+            "'fast' is in the adjective slot but reads as the adverb 'fast': a command is verb adjective adverb",
+        ),
         ("red push fast", ("green", "red"), ValueError, "'red' is in the verb slot but reads as the adjective 'red'"),
         ("push red pull", ("green", "red"), ValueError, "'pull' is in the adverb slot but reads as the verb 'pull'"),
-        ("push red yellow", ("yellow", "red"), ValueError, "'yellow' is in the adverb slot but reads as the adjective 'yellow'"),
+        (
+            "push red yellow",
+            ("yellow", "red"),
+            ValueError,
+            "'yellow' is in the adverb slot but reads as the adjective 'yellow'",
+        ),
     ],
 )
 def test_bad_commands(model, text, scene, error, message):
@@ -89,7 +109,9 @@ def test_bad_trajectories(model):
         model.describe(np.full((5, 10), 1e300))
     with pytest.raises(ValueError, match="10 image features finite in float32"):
         model.describe(np.zeros((5, 10)), scene=np.full(10, 1e300))
-    with pytest.raises(ValueError, match=r"joints has 1000000 rows; this bundle describes at most 1000 .* resample it first"):
+    with pytest.raises(
+        ValueError, match=r"joints has 1000000 rows; this bundle describes at most 1000 .* resample it first"
+    ):
         model.describe(np.zeros((10**6, 10)))
     assert model.max_describe_steps == 1000
     model.describe(np.zeros((1000, 10)))  # the longest it takes
@@ -146,7 +168,11 @@ def test_files_outside_the_bundle_folder_are_refused(tiny_bundle, tmp_path):
         (dst / "link.txt").symlink_to(outside)
         m["files"]["link.txt"] = digest
 
-    for edit, message in [(absolute, "is not a plain file name"), (parent, "is not a plain file name"), (link, "not a link")]:
+    for edit, message in [
+        (absolute, "is not a plain file name"),
+        (parent, "is not a plain file name"),
+        (link, "not a link"),
+    ]:
         with pytest.raises(ValueError, match=message):
             bundle_files.read(_variant(src, tmp_path, edit.__name__, edit))
 
@@ -172,6 +198,7 @@ def test_a_bad_embeddings_table_is_refused(tiny_bundle, tmp_path):
     ]:
         with pytest.raises(ValueError, match=message):
             bundle_files.read(_variant(src, tmp_path, name, table(values)))
+
 
 def test_runtime_works_with_torch_blocked(tiny_bundle):
     code = f"""

@@ -38,14 +38,30 @@ def test_a_config_round_trips_and_an_older_one_reads_as_it_was_trained():
 
 
 def test_the_cli_sets_weights_and_the_stop_gradient_of_a_run(tmp_path):
-    import fake_nao
     from rprae_rt import cli
     from rprae_train import checkpoint
 
+    import fake_nao
+
     root = fake_nao.write(tmp_path / "nao", patterns=(0, 1, 3, 2, 40))
     emb = fake_nao.write_embeddings(tmp_path / "emb.txt")
-    args = ["train", "--data", str(root), "--fold", "3", "--preset", "tiny", "--embeddings", str(emb), "--iterations", "1", "--quiet"]
-    assert cli.main([*args, "--out", str(tmp_path / "a"), "--loss-weights", "stop=0.1", "--stop-gradient", "shared"]) == 0
+    args = [
+        "train",
+        "--data",
+        str(root),
+        "--fold",
+        "3",
+        "--preset",
+        "tiny",
+        "--embeddings",
+        str(emb),
+        "--iterations",
+        "1",
+        "--quiet",
+    ]
+    assert (
+        cli.main([*args, "--out", str(tmp_path / "a"), "--loss-weights", "stop=0.1", "--stop-gradient", "shared"]) == 0
+    )
     stored = TrainConfig.from_dict(checkpoint.read(tmp_path / "a" / "checkpoint.pt")["train_config"])
     assert stored.loss_weights == LossWeights(stop=0.1) and not stored.detach_stop
     assert cli.main([*args, "--out", str(tmp_path / "b"), "--loss-weights", "stop=-1"]) == 2
@@ -64,5 +80,7 @@ def test_the_train_command_refuses_counts_below_one(tmp_path, capsys):
         for bad in ("0", "-3"):
             with pytest.raises(SystemExit) as exit_:
                 cli.main(["train", "--fold", "1", "--out", str(tmp_path), flag, bad])
-            assert exit_.value.code == 2 and f"argument {flag}: must be a positive integer, got {bad}" in capsys.readouterr().err
-
+            assert (
+                exit_.value.code == 2
+                and f"argument {flag}: must be a positive integer, got {bad}" in capsys.readouterr().err
+            )

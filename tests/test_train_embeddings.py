@@ -10,7 +10,7 @@ from gensim.models import FastText, KeyedVectors
 from gensim.models.fasttext import save_facebook_model
 
 from rprae_train import embeddings
-from rprae_train.synonyms import BOS_EOS, TOKENS, WORDS
+from rprae_train.synonyms import TOKENS, WORDS
 
 
 def cosine(emb: embeddings.Embeddings, a: str, b: str) -> float:

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rprae_train import data, evaluate, metrics
+from rprae_rt import nao
+from rprae_train import evaluate, metrics
 from rprae_train.folds import Fold
 from rprae_train.synonyms import BOS_EOS, GROUPS
 
@@ -76,7 +77,7 @@ class ReplayAgent:
 @pytest.fixture(scope="module")
 def subset(nao_data):
     # one recording of each pattern (the first session), so images identify sequences
-    return [s for s in data.load(nao_data) if s.session == "171107"]
+    return [s for s in nao.load(nao_data) if s.session == "171107"]
 
 
 @pytest.mark.nao
@@ -91,8 +92,13 @@ def test_replaying_the_paired_recording_scores_perfectly(subset):
     re = evaluate.reenactment(agent, subset)
     assert all(c.dtw == 0.0 and c.movement_success and c.speed_success for c in re)
     table = evaluate.summary(subset, e1, e2, re)
-    assert table["test"]["experiment1"] == 1.0 and table["test"]["speed"] == {0: 1.0, 1: 1.0, 2: 1.0, 3: 1.0}
-    assert table["train"]["reenact"] == {"movement": 1.0, "speed": 1.0, "dtw": 0.0, "still": pytest.approx(table["train"]["still"][0])}
+    assert table["test"]["experiment1"] == 1.0 and table["test"]["speed"] == {"0": 1.0, "1": 1.0, "2": 1.0, "3": 1.0}
+    assert table["train"]["reenact"] == {
+        "movement": 1.0,
+        "speed": 1.0,
+        "dtw": 0.0,
+        "still": pytest.approx(table["train"]["still"]["0"]),
+    }
     assert {c.n_unseen for c in e2} == {0, 1, 2, 3}
     assert set(evaluate.by_parts_of_speech(e2).values()) == {1.0}
     per_word = evaluate.by_unseen_word(e2, fold)
@@ -124,7 +130,7 @@ def test_the_mean_trajectory_of_all_recordings_fails_the_reenactment(subset):
 
 @pytest.mark.nao
 def test_the_proxy_labels_every_recording_as_itself(nao_data):
-    seqs = data.load(nao_data)
+    seqs = nao.load(nao_data)
     nearest = metrics.nearest_patterns([s.joints for s in seqs], [s.joints for s in seqs], [s.pattern for s in seqs])
     assert list(nearest) == [s.pattern for s in seqs]
 
@@ -134,23 +140,60 @@ def test_evaluate_command_prints_the_tables_and_writes_json(tmp_path):
     import subprocess
     import sys
 
-    import fake_nao
     from rprae_train import checkpoint, config, embeddings, train
+
+    import fake_nao
 
     root = fake_nao.write(tmp_path / "nao", patterns=(0, 1, 3, 2, 40))
     emb = embeddings.load(fake_nao.write_embeddings(tmp_path / "emb.txt"))
-    t = train.Trainer(train.Run("prae", config.preset("tiny", model="prae", embed_dim=8), 3, 0, emb), data.load(root))
+    t = train.Trainer(train.Run("prae", config.preset("tiny", model="prae", embed_dim=8), 3, 0, emb), nao.load(root))
     t.step()
     checkpoint.save(tmp_path / "c.pt", t.state())
     res = subprocess.run(
-        [sys.executable, "-m", "rprae_rt.cli", "evaluate", "--checkpoint", str(tmp_path / "c.pt"), "--data", str(root), "--json", str(tmp_path / "s.json")],
-        capture_output=True, text=True, timeout=300,
+        [
+            sys.executable,
+            "-m",
+            "rprae_rt.cli",
+            "evaluate",
+            "--checkpoint",
+            str(tmp_path / "c.pt"),
+            "--data",
+            str(root),
+            "--json",
+            str(tmp_path / "s.json"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
     )
     assert res.returncode == 0, res.stderr
     assert "prae fold 3 (tiny" in res.stdout and res.stdout.count("| test |") == 4
     written = json.loads((tmp_path / "s.json").read_text())
-    assert set(written["summary"]) == {"train", "test"} and set(written["summary"]["test"]["speed"]) == {"0", "1", "2", "3"}
-    assert list(written["by_parts_of_speech"]["train"]) == ["none", "verb", "adj", "adv", "verb+adj", "adj+adv", "adv+verb", "verb+adj+adv"]
+    assert set(written["summary"]) == {"train", "test"} and set(written["summary"]["test"]["speed"]) == {
+        "0",
+        "1",
+        "2",
+        "3",
+    }
+    assert list(written["by_parts_of_speech"]["train"]) == [
+        "none",
+        "verb",
+        "adj",
+        "adv",
+        "verb+adj",
+        "adj+adv",
+        "adv+verb",
+        "verb+adj+adv",
+    ]
     assert set(written["reenact"]) == {"movement", "speed", "dtw", "still"}
     assert "action autoencoder on each recording" in res.stdout
-    assert set(written["test_by_unseen_word"]) == {"tug", "slip", "thrust", "cardinal", "olive", "cream", "gradually", "swiftly"}
+    assert set(written["test_by_unseen_word"]) == {
+        "tug",
+        "slip",
+        "thrust",
+        "cardinal",
+        "olive",
+        "cream",
+        "gradually",
+        "swiftly",
+    }

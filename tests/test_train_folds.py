@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from rprae_train import data, folds
+from rprae_rt import nao
+from rprae_train import folds
 from rprae_train.synonyms import word_set
 
 SESSIONS = ("171107", "180110", "180117", "180118", "180119", "180124")
@@ -12,7 +13,7 @@ SESSIONS = ("171107", "180110", "180117", "180118", "180119", "180124")
 
 @pytest.fixture(scope="module")
 def sequences(nao_data):
-    return data.load(nao_data)
+    return nao.load(nao_data)
 
 
 @pytest.mark.nao
@@ -37,7 +38,7 @@ def test_training_pairs_never_contain_a_held_out_word_and_use_only_training_acti
 
 def test_descriptions_by_unseen_words():
     fold = folds.Fold(3)
-    seq = data.Sequence("test", "s", 40, None, None, "pull", "right", "fast", 0, "red", "yellow")  # type: ignore[arg-type]
+    seq = nao.Recording("test", "s", 40, None, None, "pull", "right", "fast", 0, "red", "yellow")  # type: ignore[arg-type]
     by_count = {}
     for d in fold.descriptions(seq):
         by_count.setdefault(fold.n_unseen(d), []).append(d)

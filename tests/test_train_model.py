@@ -23,7 +23,13 @@ def batch(b: int = 4) -> losses.Batch:
     lengths = torch.tensor([9, 7, 9, 5])[:b]
     joints = torch.rand(b, 9, 10, generator=g) * 1.6 - 0.8
     joints[torch.arange(9)[None, :] >= lengths[:, None]] = 0.0
-    return losses.Batch(joints, lengths, torch.randn(b, 10, generator=g), torch.randint(0, 40, (b, 3), generator=g), torch.tensor([0, 1, 0, 2])[:b])
+    return losses.Batch(
+        joints,
+        lengths,
+        torch.randn(b, 10, generator=g),
+        torch.randint(0, 40, (b, 3), generator=g),
+        torch.tensor([0, 1, 0, 2])[:b],
+    )
 
 
 def test_shapes():
@@ -43,7 +49,9 @@ def test_action_encoding_ignores_padding():
     m, b = model(), batch()
     padded = b.joints.clone()
     padded[1, 7:] = 5.0  # beyond sequence 1's length
-    torch.testing.assert_close(m.action.encode(padded, b.image, b.lengths), m.action.encode(b.joints, b.image, b.lengths))
+    torch.testing.assert_close(
+        m.action.encode(padded, b.image, b.lengths), m.action.encode(b.joints, b.image, b.lengths)
+    )
 
 
 @pytest.mark.parametrize("retrofit", [True, False])
@@ -118,7 +126,11 @@ def test_the_detached_stop_loss_does_not_reach_the_decoders_recurrence(detach_st
     m, b = model(), batch()
     out = losses.compute(m, b, weights=LossWeights(description=0, action=0, binding=0), detach_stop=detach_stop)
     out["total"].backward()
-    moved = {name.split(".")[1] for name, p in m.named_parameters() if name.startswith("action.") and p.grad is not None and p.grad.abs().sum() > 0}
+    moved = {
+        name.split(".")[1]
+        for name, p in m.named_parameters()
+        if name.startswith("action.") and p.grad is not None and p.grad.abs().sum() > 0
+    }
     assert moved == ({"stop", "encoder"} if detach_stop else {"stop", "encoder", "init_state", "decoder", "out"})
 
 
@@ -134,5 +146,7 @@ def test_the_total_is_the_weighted_sum_of_the_unweighted_terms():
 def test_detaching_the_stop_head_leaves_generation_unchanged():
     m, b = model(), batch()
     z = m.action.encode(b.joints, b.image, b.lengths)
-    for a, c in zip(m.action.decode(z, b.joints[:, 0], b.image, 9, True), m.action.decode(z, b.joints[:, 0], b.image, 9, False)):
+    for a, c in zip(
+        m.action.decode(z, b.joints[:, 0], b.image, 9, True), m.action.decode(z, b.joints[:, 0], b.image, 9, False)
+    ):
         torch.testing.assert_close(a, c, rtol=0, atol=0)

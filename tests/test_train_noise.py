@@ -5,11 +5,13 @@ from __future__ import annotations
 import pytest
 import torch
 
-import fake_nao
-from rprae_train import config, data, embeddings, train
+from rprae_rt import nao
+from rprae_train import config, embeddings, train
 from rprae_train.folds import Fold
 from rprae_train.noise import RetrofitNoise
 from rprae_train.synonyms import BOS_EOS, GROUPS, PARTS_OF_SPEECH, TOKENS, word_set
+
+import fake_nao
 
 VECTORS = torch.randn(41, 12, generator=torch.Generator().manual_seed(0))
 
@@ -44,10 +46,13 @@ def test_scale_is_a_fraction_of_the_distance_to_the_nearest_other_group():
 
 def test_training_draws_the_same_noise_for_a_seed_and_iteration_and_none_when_off(tmp_path):
     emb = embeddings.load(fake_nao.write_embeddings(tmp_path / "small.txt"))
-    sequences = data.load(fake_nao.write(tmp_path / "nao", patterns=(0, 1, 2, 40)))
+    sequences = nao.load(fake_nao.write(tmp_path / "nao", patterns=(0, 1, 2, 40)))
 
     def trainer(model: str = "rprae", noise: float = 0.5) -> train.Trainer:
-        return train.Trainer(train.Run(model, config.preset("tiny", model=model, embed_dim=emb.dim, retrofit_noise=noise), 2, 7, emb), sequences)
+        return train.Trainer(
+            train.Run(model, config.preset("tiny", model=model, embed_dim=emb.dim, retrofit_noise=noise), 2, 7, emb),
+            sequences,
+        )
 
     a, b = trainer(), trainer()
     b.iteration = 3
@@ -69,7 +74,10 @@ def test_only_the_named_parts_of_speech_get_noise():
 
 
 def test_unknown_parts_of_speech_are_refused_and_a_checkpoints_list_reads_back():
-    with pytest.raises(ValueError, match="retrofit_noise_on must name parts of speech among verb, adjective, adverb, got \\('adverbs',\\)"):
+    with pytest.raises(
+        ValueError,
+        match="retrofit_noise_on must name parts of speech among verb, adjective, adverb, got \\('adverbs',\\)",
+    ):
         config.TrainConfig(retrofit_noise_on=("adverbs",))
     with pytest.raises(ValueError, match="retrofit_noise_on"):
         config.TrainConfig(retrofit_noise_on=())

@@ -6,8 +6,9 @@ import json
 
 import pytest
 
-from conftest import REPO
 from rprae_train import paper
+
+from conftest import REPO
 
 
 def test_the_packaged_tables_are_the_workplaces_copy():
@@ -23,4 +24,6 @@ def test_the_tables_read_as_fractions_by_split_and_model():
     assert t.dtw["train"]["rprae"]["0"] == (3.131, 0.35587) and t.dtw["test"]["prae"]["3"] == (60.74, 6.2617)
     assert t.speed["test"]["rprae"]["3"] == pytest.approx(0.9333)
     assert t.columns == ("none", "verb", "adj", "adv", "verb+adj", "adj+adv", "adv+verb", "verb+adj+adv")
-    assert t.achievement["test"]["rprae"]["none"] == pytest.approx(0.9444) and t.achievement["train"]["prae"]["verb+adj+adv"] == pytest.approx(0.3148)
+    assert t.achievement["test"]["rprae"]["none"] == pytest.approx(0.9444) and t.achievement["train"]["prae"][
+        "verb+adj+adv"
+    ] == pytest.approx(0.3148)

@@ -8,8 +8,7 @@ from pathlib import Path
 import pytest
 
 from rprae_rt import cli
-from rprae_train import reproduce
-from rprae_train.reproduce import RunSpec
+from rprae_train import plan
 
 SECTIONS = (
     "## The paper's numbers",
@@ -28,32 +27,25 @@ SECTIONS = (
 )
 
 
-def test_plan_is_rprae_and_prae_per_embeddings_and_fold_plus_the_ablation():
-    runs = reproduce.plan(["a", "b"], [1, 2], ablation="a")
-    assert len(runs) == 2 * 2 * 2 + 2
-    assert RunSpec("rprae", "joint", "a", 2) in runs and RunSpec("prae", "alternate", "b", 1) in runs
-    assert len({r.name for r in runs}) == len(runs)
-    assert reproduce.plan(["a"], [3], ablation=None) == [RunSpec("rprae", "alternate", "a", 3), RunSpec("prae", "alternate", "a", 3)]
-
-
-def test_seeds_repeat_the_plan_in_runs_of_their_own():
-    runs = reproduce.plan(["a"], [1, 2], ablation="a", seeds=(0, 7))
-    assert len(runs) == 2 * len(reproduce.plan(["a"], [1, 2], ablation="a"))
-    assert {r.seed for r in runs} == {0, 7} and len({r.name for r in runs}) == len(runs)
-    assert RunSpec("prae", "alternate", "a", 2, 7).name == "prae-a-fold2-seed7"
-
-
-def test_iterations_reads_the_last_whole_line_of_a_log(tmp_path):
-    log = tmp_path / "log.jsonl"
-    assert reproduce._iterations(log) == 0
-    log.write_text("".join(json.dumps({"iteration": i, "seconds": 0.1}) + "\n" for i in range(1, 200)) + '{"itera')
-    assert reproduce._iterations(log) == 199
-
-
 @pytest.fixture(scope="module")
 def reproduction(nao_data, tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("reproduction")
-    args = ["reproduce", "--data", str(nao_data), "--out", str(out), "--preset", "tiny", "--folds", "4", "--embeddings", "glove-6b-50d", "--jobs", "2", "--quiet"]
+    args = [
+        "reproduce",
+        "--data",
+        str(nao_data),
+        "--out",
+        str(out),
+        "--preset",
+        "tiny",
+        "--folds",
+        "4",
+        "--embeddings",
+        "glove-6b-50d",
+        "--jobs",
+        "2",
+        "--quiet",
+    ]
     assert cli.main(args) == 0
     return out
 
@@ -79,7 +71,9 @@ def test_every_table_puts_the_papers_values_beside_ours(reproduction):
     assert "| PRAE, *paper* | 17.17 ± 3.54 | 34.97 ± 3.75 | 49.46 ± 5.52 | 60.74 ± 6.26 |" in table4
     ours = next(line for line in table4.splitlines() if line.startswith("| rPRAE, glove-6b-50d |"))
     mean, delta = ours.split("|")[2].replace("±", " ").replace("(", " ").replace(")", " ").split()[::2]
-    assert float(delta) == pytest.approx(float(mean) - 3.131, abs=0.011)  # ours minus the paper's, training actions, 0 unseen
+    assert float(delta) == pytest.approx(
+        float(mean) - 3.131, abs=0.011
+    )  # ours minus the paper's, training actions, 0 unseen
     assert "| rPRAE, *paper* | 100.0 | 98.9 |" in report.split("## Table III", 1)[1]
     table6 = report.split("## Table VI", 1)[1]
     assert "| model | none | verb | adj | adv | verb+adj | adj+adv | adv+verb | verb+adj+adv |" in table6
@@ -97,12 +91,42 @@ def test_report_names_the_exact_command(reproduction):
 
 
 def test_evaluations_match_rprae_evaluate(reproduction, nao_data):
-    from rprae_train import data, evaluate
+    from rprae_rt import nao
+    from rprae_train import evaluate
 
     folder = reproduction / "runs" / "rprae-glove-6b-50d-fold4-seed0"
     stored = json.loads((folder / "evaluation.json").read_text())
-    again = json.loads(json.dumps(evaluate.checkpoint_report(folder / "checkpoint.pt", data.load(nao_data))))
+    again = json.loads(json.dumps(evaluate.checkpoint_report(folder / "checkpoint.pt", nao.load(nao_data))))
     assert stored["summary"] == again["summary"] and stored["run"]["fold"] == 4 and stored["run"]["iteration"] == 20
+
+
+def test_render_formats_stored_results_and_reads_no_data_or_checkpoint(reproduction, tmp_path):
+    from rprae_train import report, results
+    from rprae_train.plan import Settings, plan
+
+    runs = plan(["glove-6b-50d"], [4], "glove-6b-50d")
+    done = {
+        r.name: results.check(json.loads((reproduction / "runs" / r.name / "evaluation.json").read_text()), r.name)
+        for r in runs
+    }
+    settings = Settings(tmp_path / "no data", tmp_path / "nowhere", "tiny")
+    distances = {"same pattern": 1.0, "other speed": 2.0, "other": 3.0}
+    text = report.render(report.Context(settings, runs, done, {}, 2, 60.0, distances))
+    assert "the mean DTW between recordings is 1.00 for the same pattern" in text and "| rPRAE, glove-6b-50d |" in text
+    assert not (tmp_path / "nowhere").exists()
+
+
+def test_an_evaluation_without_a_field_the_report_reads_is_refused():
+    from rprae_train import results
+
+    with pytest.raises(ValueError, match="run.json: evaluation lacks summary"):
+        results.check({"run": {}}, "run.json")
+    with pytest.raises(
+        ValueError, match=r"summary\['train'\] must hold dtw, speed, proxy and still for 0-3 unseen words"
+    ):
+        results.check(
+            {k: {} for k in results.RunResult.__annotations__} | {"summary": {"train": {"dtw": {0: 1.0}}}}, "r"
+        )
 
 
 def test_an_interrupted_reproduction_resumes_without_retraining(reproduction, nao_data):
@@ -110,7 +134,22 @@ def test_an_interrupted_reproduction_resumes_without_retraining(reproduction, na
     log_before = (run / "log.jsonl").read_text()
     (run / "evaluation.json").unlink()  # as if killed after training, before its evaluation
     (reproduction / "report.md").unlink()
-    args = ["reproduce", "--data", str(nao_data), "--out", str(reproduction), "--preset", "tiny", "--folds", "4", "--embeddings", "glove-6b-50d", "--jobs", "1", "--quiet"]
+    args = [
+        "reproduce",
+        "--data",
+        str(nao_data),
+        "--out",
+        str(reproduction),
+        "--preset",
+        "tiny",
+        "--folds",
+        "4",
+        "--embeddings",
+        "glove-6b-50d",
+        "--jobs",
+        "1",
+        "--quiet",
+    ]
     assert cli.main(args) == 0
     assert (run / "log.jsonl").read_text() == log_before
     assert (run / "evaluation.json").is_file() and (reproduction / "report.md").is_file()
@@ -127,7 +166,10 @@ def test_bad_arguments_are_named(nao_data, tmp_path, capsys):
     for bad in ("0", "-1"):
         with pytest.raises(SystemExit) as exit_:
             cli.main([*base, "--jobs", bad])
-        assert exit_.value.code == 2 and f"argument --jobs: must be a positive integer, got {bad}" in capsys.readouterr().err
+        assert (
+            exit_.value.code == 2
+            and f"argument --jobs: must be a positive integer, got {bad}" in capsys.readouterr().err
+        )
     assert cli.main([*base, "--seeds", "0,x"]) == 2
     assert "--seeds takes comma-separated integers" in capsys.readouterr().err
     assert cli.main([*base, "--report", "../r.md"]) == 2
@@ -138,7 +180,11 @@ def test_the_protocol_states_the_retrofit_noise_of_a_preset_that_has_it():
     from rprae_train import report
 
     def noise(preset: str) -> str:
-        return report._noise(report.Context(reproduce.Settings(Path("data"), Path("out"), preset=preset), [], {}, {}, 1, 0.0))
+        return report._noise(
+            report.Context(plan.Settings(Path("data"), Path("out"), preset=preset), [], {}, {}, 1, 0.0, {})
+        )
 
     assert noise("cpu") == "" and noise("paper") == ""
-    assert "(parts of speech: adverb) before the retrofit layer" in noise("cpu-noise") and "about 0.5 x as long" in noise("cpu-noise")
+    assert "(parts of speech: adverb) before the retrofit layer" in noise(
+        "cpu-noise"
+    ) and "about 0.5 x as long" in noise("cpu-noise")

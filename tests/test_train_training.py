@@ -1,9 +1,9 @@
-"""rprae_train.train: Algorithm 1, frozen parts stay bitwise still, determinism, resume after SIGKILL, real-data learning."""
+"""rprae_train.train: Algorithm 1, frozen parts stay bitwise still, determinism,
+resume after SIGKILL, real-data learning."""
 
 from __future__ import annotations
 
 import json
-import os
 import signal
 import subprocess
 import sys
@@ -14,9 +14,11 @@ import numpy as np
 import pytest
 import torch
 
-import fake_nao
-from rprae_train import checkpoint, config, data, embeddings, train
+from rprae_rt import nao
+from rprae_train import checkpoint, config, embeddings, train
 from rprae_train.synonyms import TOKENS, word_set
+
+import fake_nao
 
 
 @pytest.fixture(scope="module")
@@ -32,13 +34,15 @@ def fake_data(tmp_path_factory) -> Path:
 
 def trainer(emb, root, model="rprae", **overrides) -> train.Trainer:
     p = config.preset("tiny", model=model, embed_dim=emb.dim, **overrides)
-    return train.Trainer(train.Run(model, p, 2, 7, emb), data.load(root))
+    return train.Trainer(train.Run(model, p, 2, 7, emb), nao.load(root))
 
 
 def test_algorithm_1_schedule():
     cfg = config.TrainConfig(n_ini=1, n_ch=100)
     ae = [train.updates(i, cfg, True)[0] for i in range(402)]
-    assert ae[0] and not any(ae[1:101]) and all(ae[101:201]) and not any(ae[201:301]) and all(ae[301:401]) and not ae[401]
+    assert (
+        ae[0] and not any(ae[1:101]) and all(ae[101:201]) and not any(ae[201:301]) and all(ae[301:401]) and not ae[401]
+    )
     assert all(train.updates(i, cfg, True) == (ae[i], not ae[i]) for i in range(402))
     assert all(train.updates(i, cfg, False) == (True, False) for i in range(50))  # PRAE
     joint = config.TrainConfig(schedule="joint")
@@ -54,7 +58,10 @@ def test_the_frozen_part_stays_bitwise_unchanged(small_embeddings, fake_data):
     t = trainer(emb, fake_data, n_ini=1, n_ch=2)
     for i in range(6):
         ae, rf = train.updates(t.iteration, t.cfg, True)
-        before_rf, before_ae = snapshot(t.model.retrofit), [p.detach().clone() for p in t.model.autoencoder_parameters()]
+        before_rf, before_ae = (
+            snapshot(t.model.retrofit),
+            [p.detach().clone() for p in t.model.autoencoder_parameters()],
+        )
         t.step()
         after_rf, after_ae = snapshot(t.model.retrofit), t.model.autoencoder_parameters()
         rf_same = all(torch.equal(a, b) for a, b in zip(before_rf, after_rf))
@@ -89,14 +96,19 @@ def test_checkpoint_rebuilds_the_exact_model(small_embeddings, fake_data, tmp_pa
     t.step()
     checkpoint.save(tmp_path / "c.pt", t.state())
     model, meta = checkpoint.load_model(tmp_path / "c.pt")
-    assert (meta["model"], meta["fold"], meta["seed"], meta["iteration"]) == ("rprae", 2, 7, 1)
-    assert meta["embeddings"] == emb.record().to_dict() and meta["vocabulary"] == list(TOKENS)
+    assert (meta.model, meta.fold, meta.seed, meta.iteration) == ("rprae", 2, 7, 1)
+    assert meta.embeddings == emb.record().to_dict() and checkpoint.read(tmp_path / "c.pt")["vocabulary"] == list(
+        TOKENS
+    )
+    assert meta.scenes is not None and meta.initial_posture is not None and len(meta.initial_posture) == 10
     t.model.eval()
     words = torch.tensor([[0, 15, 30]])
     torch.testing.assert_close(model.encode_description(words), t.model.encode_description(words), rtol=0, atol=0)
 
 
-def test_a_checkpoint_from_before_a_config_field_existed_resumes_with_its_default(small_embeddings, fake_data, tmp_path):
+def test_a_checkpoint_from_before_a_config_field_existed_resumes_with_its_default(
+    small_embeddings, fake_data, tmp_path
+):
     emb, _ = small_embeddings
     t = trainer(emb, fake_data)
     t.step()
@@ -122,7 +134,12 @@ def test_bad_checkpoints_are_refused(tmp_path):
 
 
 def rprae_train(*args: str) -> subprocess.Popen[str]:
-    return subprocess.Popen([sys.executable, "-m", "rprae_rt.cli", "train", "--quiet", *args], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    return subprocess.Popen(
+        [sys.executable, "-m", "rprae_rt.cli", "train", "--quiet", *args],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
 
 
 def finish(p: subprocess.Popen[str], timeout: float = 300) -> tuple[int, str]:
@@ -132,7 +149,24 @@ def finish(p: subprocess.Popen[str], timeout: float = 300) -> tuple[int, str]:
 
 def test_resume_after_sigkill_gives_the_weights_of_an_uninterrupted_run(small_embeddings, fake_data, tmp_path):
     _, emb_path = small_embeddings
-    common = ["--data", str(fake_data), "--fold", "3", "--preset", "tiny", "--embeddings", str(emb_path), "--iterations", "400", "--checkpoint-every", "25", "--seed", "5", "--retrofit-noise", "0.5"]
+    common = [
+        "--data",
+        str(fake_data),
+        "--fold",
+        "3",
+        "--preset",
+        "tiny",
+        "--embeddings",
+        str(emb_path),
+        "--iterations",
+        "400",
+        "--checkpoint-every",
+        "25",
+        "--seed",
+        "5",
+        "--retrofit-noise",
+        "0.5",
+    ]
     full = rprae_train(*common, "--out", str(tmp_path / "full"))
     killed = rprae_train(*common, "--out", str(tmp_path / "killed"))
     log = tmp_path / "killed" / "log.jsonl"
@@ -159,7 +193,20 @@ def test_resume_after_sigkill_gives_the_weights_of_an_uninterrupted_run(small_em
 
 def test_existing_output_needs_resume(small_embeddings, fake_data, tmp_path):
     _, emb_path = small_embeddings
-    args = ["--data", str(fake_data), "--fold", "1", "--preset", "tiny", "--embeddings", str(emb_path), "--iterations", "3", "--out", str(tmp_path)]
+    args = [
+        "--data",
+        str(fake_data),
+        "--fold",
+        "1",
+        "--preset",
+        "tiny",
+        "--embeddings",
+        str(emb_path),
+        "--iterations",
+        "3",
+        "--out",
+        str(tmp_path),
+    ]
     assert finish(rprae_train(*args))[0] == 0
     rc, err = finish(rprae_train(*args))
     assert rc == 2 and "exists: resume it (--resume)" in err
@@ -169,7 +216,7 @@ def test_existing_output_needs_resume(small_embeddings, fake_data, tmp_path):
 
 @pytest.fixture(scope="module")
 def sequences(nao_data):
-    return data.load(nao_data)
+    return nao.load(nao_data)
 
 
 @pytest.mark.nao
@@ -209,4 +256,3 @@ class TestRealData:
         cases = evaluate.reenactment(ModelAgent(t.model), trained)
         assert evaluate.rate([c.movement_success for c in cases]) >= 0.95  # 98.1% measured
         assert np.mean([c.dtw for c in cases]) <= 15.0  # 11.7 measured
-

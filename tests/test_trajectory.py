@@ -63,7 +63,10 @@ class TestResample:
         np.testing.assert_allclose(out, [[0, 10], [0.5, 15], [1, 20], [1.5, 25], [2, 30]])
 
     @settings(max_examples=200, deadline=None)
-    @given(arrays(np.float64, st.tuples(st.integers(1, 30), st.integers(1, 4)), elements=st.floats(-5, 5)), st.integers(1, 60))
+    @given(
+        arrays(np.float64, st.tuples(st.integers(1, 30), st.integers(1, 4)), elements=st.floats(-5, 5)),
+        st.integers(1, 60),
+    )
     def test_matches_numpy_interp(self, traj, length):
         out = trajectory.resample(traj, length)
         grid = np.linspace(0, len(traj) - 1, length)
@@ -82,7 +85,9 @@ class TestResample:
 
     @pytest.mark.parametrize("length", [10**12, 2**62, 2**64, 10**30])
     def test_more_rows_than_memory_holds_is_a_memory_error_not_an_abort(self, length):
-        with pytest.raises(MemoryError, match=f"traj resampled to {length} rows needs .* more memory than can be allocated"):
+        with pytest.raises(
+            MemoryError, match=f"traj resampled to {length} rows needs .* more memory than can be allocated"
+        ):
             trajectory.resample(np.zeros((3, 10)), length)
 
 

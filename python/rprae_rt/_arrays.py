@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from typing import Any
 
 import numpy as np
@@ -65,3 +65,12 @@ def float32(a: np.ndarray) -> np.ndarray:
     """`a` as float32; values beyond float32's range become inf (to be caught by a finiteness check after)."""
     with np.errstate(over="ignore"):
         return a.astype(np.float32)
+
+
+def pad(trajectories: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """B trajectories (T_i, d) -> zero-padded (B, max T_i, d) float32 and lengths (B,) int64."""
+    lengths = np.array([len(t) for t in trajectories], np.int64)
+    padded = np.zeros((len(trajectories), int(lengths.max()), trajectories[0].shape[1]), np.float32)
+    for k, t in enumerate(trajectories):
+        padded[k, : len(t)] = t
+    return padded, lengths

@@ -5,9 +5,19 @@ import numpy as np
 import numpy.typing as npt
 
 __all__ = [
-    "distance_f64", "distance_f32", "warping_path_f64", "warping_path_f32",
-    "pairs_f64", "pairs_f32", "matrix_f64", "matrix_f32",
-    "normalize", "denormalize", "resample", "motion_steps", "simd_level",
+    "distance_f64",
+    "distance_f32",
+    "warping_path_f64",
+    "warping_path_f32",
+    "pairs_f64",
+    "pairs_f32",
+    "matrix_f64",
+    "matrix_f32",
+    "normalize",
+    "denormalize",
+    "resample",
+    "motion_steps",
+    "simd_level",
 ]
 
 _F64 = npt.NDArray[np.float64]

@@ -23,7 +23,13 @@ from rprae_rt.manifest import FORMAT_VERSION, Manifest, ManifestError
 
 __all__ = ["FORMAT_VERSION", "GRAPHS", "Bundle", "read", "sha256"]
 
-GRAPHS = ("retrofit.onnx", "description_encoder.onnx", "action_decoder.onnx", "action_encoder.onnx", "description_decoder.onnx")
+GRAPHS = (
+    "retrofit.onnx",
+    "description_encoder.onnx",
+    "action_decoder.onnx",
+    "action_encoder.onnx",
+    "description_decoder.onnx",
+)
 EMBEDDINGS = "embeddings.npy"
 
 
@@ -95,7 +101,9 @@ def _embeddings(path: Path, m: Manifest) -> np.ndarray:
         raise ValueError(f"{path}: not a numpy array file ({e})") from None
     want = (len(m.words), m.embedding_dim)
     if table.dtype.kind != "f" or table.shape != want:
-        raise ValueError(f"{path}: must be a float table of shape {want} (words x bos_eos), got {table.dtype} {table.shape}")
+        raise ValueError(
+            f"{path}: must be a float table of shape {want} (words x bos_eos), got {table.dtype} {table.shape}"
+        )
     vectors = _arrays.float32(table)
     bad = np.flatnonzero(~np.isfinite(vectors).all(axis=1))
     if len(bad):

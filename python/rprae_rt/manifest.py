@@ -61,7 +61,9 @@ class Manifest:
             raise ManifestError(f"the manifest must be a JSON object, got {type(d).__name__}")
         version = d.get("format_version")
         if version != FORMAT_VERSION:
-            raise ManifestError(f"unknown bundle format version {version!r}; this rprae_rt reads version {FORMAT_VERSION}")
+            raise ManifestError(
+                f"unknown bundle format version {version!r}; this rprae_rt reads version {FORMAT_VERSION}"
+            )
         missing = [k for k in cls.__dataclass_fields__ if k not in d and k not in ("training", "evaluation")]
         if missing:
             raise ManifestError(f"missing {', '.join(missing)}")
@@ -104,7 +106,9 @@ class Manifest:
         for key in self.scenes:
             left_right = key.split(",")
             if len(left_right) != 2 or not all(c in self.colors for c in left_right):
-                raise ManifestError(f"scenes: key {key!r} must be 'left,right' with two of the colors {', '.join(self.colors)}")
+                raise ManifestError(
+                    f"scenes: key {key!r} must be 'left,right' with two of the colors {', '.join(self.colors)}"
+                )
         if "manifest.json" in self.files:
             raise ManifestError("files must not list manifest.json itself")
         if not self.embedding_dim:

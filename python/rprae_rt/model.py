@@ -7,7 +7,7 @@ reused; `act` and `describe` are safe to call from several threads.
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence as Seq
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -44,7 +44,9 @@ class Model:
         options = ort.SessionOptions()
         options.intra_op_num_threads = threads
         options.inter_op_num_threads = 1
-        self._sessions = {g: ort.InferenceSession(str(bundle.file(g)), options, providers=["CPUExecutionProvider"]) for g in GRAPHS}
+        self._sessions = {
+            g: ort.InferenceSession(str(bundle.file(g)), options, providers=["CPUExecutionProvider"]) for g in GRAPHS
+        }
         self._vectors = bundle.embeddings
         self._index = {w: i for i, w in enumerate(m.words)}
         self._bos = np.asarray(m.bos_eos, np.float32)
@@ -74,11 +76,15 @@ class Model:
     def _image(self, scene: Scene) -> np.ndarray:
         if isinstance(scene, tuple) and len(scene) == 2 and all(isinstance(c, str) for c in scene):
             if scene not in self._scenes:
-                raise ValueError(f"unknown scene {scene}; the bundle's scenes are {', '.join(f'({l}, {r})' for l, r in self._scenes)}")
+                known = ", ".join(f"({a}, {b})" for a, b in self._scenes)
+                raise ValueError(f"unknown scene {scene}; the bundle's scenes are {known}")
             return self._scenes[scene]
         v = _arrays.float32(_arrays.vector(scene, "scene"))  # checked after the cast: 1e300 is inf in float32
         if v.shape != (N_JOINTS,) or not np.isfinite(v).all():
-            raise ValueError(f"scene must be (left color, right color) or {N_JOINTS} image features finite in float32, got {_describe(v)}")
+            raise ValueError(
+                f"scene must be (left color, right color) or {N_JOINTS} image features finite "
+                f"in float32, got {_describe(v)}"
+            )
         return v
 
     def _words(self, text: Any) -> list[str]:
@@ -87,14 +93,17 @@ class Model:
         words = text.lower().split()
         slots = " ".join(self.manifest.parts_of_speech)
         if len(words) != self.manifest.words_per_command:
-            raise ValueError(f"a command has {self.manifest.words_per_command} words ({slots}), got {len(words)}: {text!r}")
+            raise ValueError(
+                f"a command has {self.manifest.words_per_command} words ({slots}), got {len(words)}: {text!r}"
+            )
         unknown = [w for w in words if w not in self._index]
         if unknown:
             raise ValueError(f"no embedding for {', '.join(repr(w) for w in unknown)} in this bundle's vocabulary")
         return words
 
     def ground(self, text: str) -> tuple[Grounding, ...]:
-        """Each word of `text` with its nearest trained word after retrofitting; nothing is checked beyond the vocabulary."""
+        """Each word of `text` with its nearest trained word after retrofitting; nothing
+        is checked beyond the vocabulary."""
         words = self._words(text)
         return self._ground(words, self._retrofit(np.stack([self._vector(w) for w in words])))
 
@@ -119,17 +128,21 @@ class Model:
         return Action(joints, len(joints), tuple(words), grounding)
 
     def _check_roles(self, grounding: tuple[Grounding, ...]) -> list[str]:
-        """The group each word reads as (Table I's, else its nearest trained word's); each must be of its slot's part of speech."""
+        """The group each word reads as (Table I's, else its nearest trained word's);
+        each must be of its slot's part of speech."""
         groups = []
         for g, slot in zip(grounding, self._slots):
             group, pos = self._reads_as.get(g.word) or self._reads_as[g.nearest]
             if pos != slot:
                 how = "" if g.word in self._reads_as else f" (its nearest trained word is {g.nearest!r})"
-                raise ValueError(f"{g.word!r} is in the {slot} slot but reads as the {pos} {group!r}{how}: a command is {' '.join(self._slots)}")
+                raise ValueError(
+                    f"{g.word!r} is in the {slot} slot but reads as the {pos} {group!r}{how}: a command "
+                    f"is {' '.join(self._slots)}"
+                )
             groups.append(group)
         return groups
 
-    def act_batch(self, commands: Seq[Seq[str]], images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
+    def act_batch(self, commands: Sequence[Sequence[str]], images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
         """B commands (3 known words each), initial images (B, 10), initial postures (B, 10) ->
         B trajectories (T_i, 10) float32. `act` for many at once, without its checks (for evaluation)."""
         if not commands:
@@ -165,12 +178,14 @@ class Model:
             )
         traj = _arrays.float32(traj)
         if traj.shape[1] != N_JOINTS or len(traj) == 0 or not np.isfinite(traj).all():
-            raise ValueError(f"joints must be a non-empty (T, {N_JOINTS}) array finite in float32, got {_describe(traj)}")
+            raise ValueError(
+                f"joints must be a non-empty (T, {N_JOINTS}) array finite in float32, got {_describe(traj)}"
+            )
         words = self.describe_batch([traj], self._image(scene)[None])[0]
         end = self.manifest.bos_eos_token
         return " ".join(words[: words.index(end)] if end in words else words)
 
-    def describe_batch(self, trajectories: Seq[np.ndarray], images: np.ndarray) -> list[tuple[str, ...]]:
+    def describe_batch(self, trajectories: Sequence[np.ndarray], images: np.ndarray) -> list[tuple[str, ...]]:
         """B trajectories (T_i, 10) and initial images (B, 10) -> the 4 tokens decoded for each
         (three words and, when right, the end token). `describe` for many at once, without its checks."""
         if not trajectories:
@@ -178,7 +193,7 @@ class Model:
         tokens = self._run("description_decoder.onnx", z=self._encode_actions(trajectories, images))[0]
         return [tuple(self._tokens[int(t)] for t in row) for row in tokens]
 
-    def reenact_batch(self, trajectories: Seq[np.ndarray], images: np.ndarray) -> list[np.ndarray]:
+    def reenact_batch(self, trajectories: Sequence[np.ndarray], images: np.ndarray) -> list[np.ndarray]:
         """B trajectories (T_i, 10) and initial images (B, 10) -> the action autoencoder's reconstruction of
         each, generated from its first row: B trajectories (T'_i, 10) float32. Without checks (for evaluation)."""
         if not trajectories:
@@ -187,12 +202,11 @@ class Model:
         starts = np.stack([np.asarray(t[0], np.float32) for t in trajectories])
         return self._decode(self._encode_actions(trajectories, images), images, starts)
 
-    def _encode_actions(self, trajectories: Seq[np.ndarray], images: np.ndarray) -> np.ndarray:
-        lengths = np.array([len(t) for t in trajectories], np.int64)
-        padded = np.zeros((len(trajectories), int(lengths.max()), 10), np.float32)
-        for k, t in enumerate(trajectories):
-            padded[k, : len(t)] = t
-        z: np.ndarray = self._run("action_encoder.onnx", joints=padded, image=np.asarray(images, np.float32), lengths=lengths)[0]
+    def _encode_actions(self, trajectories: Sequence[np.ndarray], images: np.ndarray) -> np.ndarray:
+        padded, lengths = _arrays.pad(trajectories)
+        z: np.ndarray = self._run(
+            "action_encoder.onnx", joints=padded, image=np.asarray(images, np.float32), lengths=lengths
+        )[0]
         return z
 
 

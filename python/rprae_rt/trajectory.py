@@ -57,7 +57,9 @@ def resample(traj: Any, length: int) -> np.ndarray:
     arr, dtype = _input(traj)
     length = _arrays.integer(length, "length", 1)
     if length >= 2**62:  # beyond any allocation, and beyond what the native call takes
-        raise MemoryError(f"traj resampled to {length} rows needs {length * arr.shape[1]} values, more memory than can be allocated")
+        raise MemoryError(
+            f"traj resampled to {length} rows needs {length * arr.shape[1]} values, more memory than can be allocated"
+        )
     return _native.resample(arr, length).astype(dtype, copy=False)
 
 

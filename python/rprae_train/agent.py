@@ -7,8 +7,8 @@ import os
 import numpy as np
 import torch
 
+from rprae_rt import _arrays
 from rprae_rt.model import Model
-
 from rprae_train import checkpoint
 from rprae_train.folds import Description
 from rprae_train.model import RPRAE
@@ -39,18 +39,17 @@ class ModelAgent:
         return [j[:n].numpy() for j, n in zip(out, lengths.tolist())]
 
     def _encode_actions(self, joints: list[np.ndarray], image: torch.Tensor) -> torch.Tensor:
-        lengths = torch.tensor([len(j) for j in joints])
-        padded = torch.zeros(len(joints), int(lengths.max()), joints[0].shape[1])
-        for k, j in enumerate(joints):
-            padded[k, : len(j)] = torch.from_numpy(np.asarray(j, np.float32))
-        z: torch.Tensor = self.model.action.encode(padded, image, lengths)
+        padded, lengths = _arrays.pad(joints)
+        z: torch.Tensor = self.model.action.encode(torch.from_numpy(padded), image, torch.from_numpy(lengths))
         return z
 
     @torch.no_grad()
     def act(self, words: list[Description], images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
         ids = torch.tensor([[_INDEX[w] for w in d] for d in words])
         z = self.model.encode_description(ids)
-        joints, lengths = self.model.act(z, torch.from_numpy(np.asarray(starts, np.float32)), torch.from_numpy(np.asarray(images, np.float32)))
+        joints, lengths = self.model.act(
+            z, torch.from_numpy(np.asarray(starts, np.float32)), torch.from_numpy(np.asarray(images, np.float32))
+        )
         return [j[:n].numpy() for j, n in zip(joints, lengths.tolist())]
 
 

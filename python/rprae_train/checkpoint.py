@@ -1,20 +1,22 @@
 """Checkpoints: everything evaluation and export need, written atomically, loaded without pickle.
 
 A checkpoint is a dict of tensors and plain values (``torch.load(weights_only=True)``):
-format, model kind, preset, fold, seed, model and training configs, the
-vocabulary, the embeddings record, the weights (the 41 token vectors among
-them), and, for resuming, the optimizers, the batch sampler's state and the
-iteration reached.
+its format, the metadata (`Meta`: model kind, preset, fold, seed, configs, the
+embeddings record, the iteration reached, the data's scenes and initial
+posture), the vocabulary, the weights (the 41 token vectors among them), and,
+for resuming, the optimizers and the batch sampler's state.
 """
 
 from __future__ import annotations
 
 import os
+from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
 
 import torch
 
+from rprae_rt._files import atomic
 from rprae_train.config import ModelConfig
 from rprae_train.model import RPRAE
 from rprae_train.synonyms import TOKENS
@@ -22,14 +24,69 @@ from rprae_train.synonyms import TOKENS
 FORMAT = 2  # 2: the end-of-action head reads (h, z)
 
 
+@dataclass(frozen=True)
+class Meta:
+    """What a checkpoint says about its training, one definition for train, evaluate and export."""
+
+    model: str  # "rprae" or "prae"
+    preset: str
+    fold: int
+    actions: str  # "train" or "all"
+    seed: int
+    model_config: dict[str, Any]
+    train_config: dict[str, Any]
+    embeddings: dict[str, Any]  # embeddings.Record.to_dict()
+    iteration: int
+    finished: bool
+    scenes: dict[str, list[float]] | None = (
+        None  # "left,right" -> mean initial image (rprae_rt.nao.scenes); None before they were stored
+    )
+    initial_posture: list[float] | None = None  # (10,) mean initial joints
+
+    RESUME = (
+        "model",
+        "preset",
+        "fold",
+        "actions",
+        "seed",
+        "model_config",
+        "train_config",
+        "embeddings",
+    )  # must match to resume
+
+    def run_record(self) -> dict[str, Any]:
+        """The training as an evaluation and a bundle's manifest record it."""
+        return {
+            k: getattr(self, k)
+            for k in (
+                "model",
+                "preset",
+                "fold",
+                "actions",
+                "seed",
+                "model_config",
+                "train_config",
+                "embeddings",
+                "iteration",
+            )
+        }
+
+    def to_dict(self) -> dict[str, Any]:
+        return {**asdict(self), "vocabulary": list(TOKENS)}
+
+    @classmethod
+    def from_state(cls, state: dict[str, Any], source: str) -> Meta:
+        names = [f.name for f in fields(cls)]
+        missing = [n for n in names[:10] if n not in state]
+        if missing:
+            raise ValueError(f"{source}: the checkpoint lacks {', '.join(missing)}")
+        return cls(**{n: state[n] for n in names if n in state})
+
+
 def save(path: Path, state: dict[str, Any]) -> None:
     """Write `state` to `path` atomically: a crash leaves the old file or the new one, never half of one."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    torch.save({"format": FORMAT, **state}, tmp)
-    with open(tmp, "rb") as f:
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    with atomic(path) as tmp:
+        torch.save({"format": FORMAT, **state}, tmp)
 
 
 def read(path: str | os.PathLike[str]) -> dict[str, Any]:
@@ -41,13 +98,14 @@ def read(path: str | os.PathLike[str]) -> dict[str, Any]:
     except Exception as e:  # torch raises several types for a corrupt file
         raise ValueError(f"{path}: not a readable checkpoint ({e})") from None
     if not isinstance(state, dict) or state.get("format") != FORMAT:
-        raise ValueError(f"{path}: unknown checkpoint format {state.get('format') if isinstance(state, dict) else type(state).__name__}; this version reads format {FORMAT}")
+        found = state.get("format") if isinstance(state, dict) else type(state).__name__
+        raise ValueError(f"{path}: unknown checkpoint format {found}; this version reads format {FORMAT}")
     if tuple(state["vocabulary"]) != TOKENS:
         raise ValueError(f"{path}: its vocabulary differs from this version's 41 tokens")
     return state
 
 
-def load_model(path: str | os.PathLike[str]) -> tuple[RPRAE, dict[str, Any]]:
+def load_model(path: str | os.PathLike[str]) -> tuple[RPRAE, Meta]:
     """The exact model of a checkpoint, in eval mode, and the checkpoint's metadata."""
     state = read(path)
     cfg = ModelConfig.from_dict(state["model_config"])
@@ -55,4 +113,4 @@ def load_model(path: str | os.PathLike[str]) -> tuple[RPRAE, dict[str, Any]]:
     model = RPRAE(cfg, weights["token_vectors"])
     model.load_state_dict(weights)
     model.eval()
-    return model, {k: v for k, v in state.items() if k not in ("model_state", "optimizers")}
+    return model, Meta.from_state(state, str(path))

@@ -108,7 +108,10 @@ class TrainConfig:
             raise ValueError(f"retrofit_noise must be a finite number >= 0, got {self.retrofit_noise!r}")
         unknown = [p for p in self.retrofit_noise_on if p not in PARTS_OF_SPEECH]
         if unknown or not self.retrofit_noise_on:
-            raise ValueError(f"retrofit_noise_on must name parts of speech among {', '.join(PARTS_OF_SPEECH)}, got {self.retrofit_noise_on!r}")
+            raise ValueError(
+                f"retrofit_noise_on must name parts of speech among {', '.join(PARTS_OF_SPEECH)}, "
+                f"got {self.retrofit_noise_on!r}"
+            )
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -140,9 +143,17 @@ PRESETS: dict[str, Preset] = {
     # decoder needs to reproduce the recordings (docs/reproduction/README.md).
     "cpu": Preset("cpu", ModelConfig(units=100, z_dim=100), TrainConfig(iterations=12_000)),
     # cpu with noise on the adverbs' input to the retrofit layer (rprae_train.noise): not the paper's.
-    "cpu-noise": Preset("cpu-noise", ModelConfig(units=100, z_dim=100), TrainConfig(iterations=12_000, retrofit_noise=0.5, retrofit_noise_on=("adverb",))),
+    "cpu-noise": Preset(
+        "cpu-noise",
+        ModelConfig(units=100, z_dim=100),
+        TrainConfig(iterations=12_000, retrofit_noise=0.5, retrofit_noise_on=("adverb",)),
+    ),
     # For tests: seconds, not minutes.
-    "tiny": Preset("tiny", ModelConfig(units=16, z_dim=16, retrofit_hidden=(32, 32)), TrainConfig(iterations=20, batch=16, n_ch=5, checkpoint_every=5)),
+    "tiny": Preset(
+        "tiny",
+        ModelConfig(units=16, z_dim=16, retrofit_hidden=(32, 32)),
+        TrainConfig(iterations=20, batch=16, n_ch=5, checkpoint_every=5),
+    ),
 }
 DEFAULT_PRESET = "cpu"
 
@@ -158,5 +169,9 @@ def preset(name: str, *, model: Model = "rprae", embed_dim: int | None = None, *
     if embed_dim is not None:
         m = replace(m, embed_dim=embed_dim)
     # PRAE has no retrofit layer to add noise to: it trains as under the preset without it.
-    t = p.train if m.retrofit else replace(p.train, retrofit_noise=0.0, retrofit_noise_on=TrainConfig().retrofit_noise_on)
+    t = (
+        p.train
+        if m.retrofit
+        else replace(p.train, retrofit_noise=0.0, retrofit_noise_on=TrainConfig().retrofit_noise_on)
+    )
     return Preset(p.name, m, replace(t, **train_overrides))

@@ -8,18 +8,28 @@ how many of their words the fold held out) and scores Metrics 1-3 (see
 
 from __future__ import annotations
 
-from collections.abc import Sequence as Seq
-from dataclasses import dataclass
 import os
-from typing import TYPE_CHECKING, Any, Protocol
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
 from rprae_rt import dtw
-from rprae_rt.nao import movement
+from rprae_rt.nao import Recording, movement
 from rprae_train import metrics
-from rprae_train.data import Sequence
 from rprae_train.folds import Description, Fold
+from rprae_train.results import (
+    N_UNSEEN,
+    SPLITS,
+    CheckpointEvaluation,
+    Evaluation,
+    Grounding,
+    Nearest,
+    Reenact,
+    SplitSummary,
+    WordScores,
+)
 
 if TYPE_CHECKING:
     from rprae_train.model import RPRAE
@@ -75,16 +85,19 @@ class ReenactCase:
     still: float
 
 
-def experiment1(agent: Agent, sequences: list[Sequence], batch: int = 512) -> list[DescribeCase]:
+def experiment1(agent: Agent, sequences: list[Recording], batch: int = 512) -> list[DescribeCase]:
     out: list[DescribeCase] = []
     for start in range(0, len(sequences), batch):
         chunk = sequences[start : start + batch]
         said = agent.describe([s.joints for s in chunk], np.stack([s.image for s in chunk]))
-        out += [DescribeCase(start + k, tuple(w), metrics.description_success(w, s.groups)) for k, (s, w) in enumerate(zip(chunk, said))]
+        out += [
+            DescribeCase(start + k, tuple(w), metrics.description_success(w, s.groups))
+            for k, (s, w) in enumerate(zip(chunk, said))
+        ]
     return out
 
 
-def experiment2(agent: Agent, sequences: list[Sequence], fold: Fold, batch: int = 2048) -> list[ActCase]:
+def experiment2(agent: Agent, sequences: list[Recording], fold: Fold, batch: int = 2048) -> list[ActCase]:
     """Every description of every sequence; the proxy searches all `sequences` as recordings."""
     jobs = [(i, d) for i, s in enumerate(sequences) for d in fold.descriptions(s)]
     recordings = [s.joints for s in sequences]
@@ -93,7 +106,9 @@ def experiment2(agent: Agent, sequences: list[Sequence], fold: Fold, batch: int 
     for start in range(0, len(jobs), batch):
         chunk = jobs[start : start + batch]
         seqs = [sequences[i] for i, _ in chunk]
-        generated = agent.act([d for _, d in chunk], np.stack([s.image for s in seqs]), np.stack([s.joints[0] for s in seqs]))
+        generated = agent.act(
+            [d for _, d in chunk], np.stack([s.image for s in seqs]), np.stack([s.joints[0] for s in seqs])
+        )
         scores = dtw.pairs(generated, [s.joints for s in seqs])
         nearest = metrics.nearest_patterns(generated, recordings, patterns)
         for (i, d), s, g, score, near in zip(chunk, seqs, generated, scores, nearest):
@@ -113,36 +128,43 @@ def experiment2(agent: Agent, sequences: list[Sequence], fold: Fold, batch: int 
     return out
 
 
-def reenactment(agent: Agent, sequences: list[Sequence]) -> list[ReenactCase]:
+def reenactment(agent: Agent, sequences: list[Recording]) -> list[ReenactCase]:
     """The action autoencoder on every recording, read as the proxy reads a generated action."""
     generated = agent.reenact([s.joints for s in sequences], np.stack([s.image for s in sequences]))
     scores = dtw.pairs(generated, [s.joints for s in sequences])
     nearest = metrics.nearest_patterns(generated, [s.joints for s in sequences], [s.pattern for s in sequences])
     return [
         ReenactCase(
-            i, len(g), float(score), movement(int(near))[:2] == (s.verb, s.arm), metrics.speed_success(len(g), s.speed), metrics.still_arm_motion(g, s.arm)
+            i,
+            len(g),
+            float(score),
+            movement(int(near))[:2] == (s.verb, s.arm),
+            metrics.speed_success(len(g), s.speed),
+            metrics.still_arm_motion(g, s.arm),
         )
         for i, (s, g, score, near) in enumerate(zip(sequences, generated, scores, nearest))
     ]
 
 
-def rate(flags: Seq[bool]) -> float:
+def rate(flags: Sequence[bool]) -> float:
     return float(np.mean(flags)) if len(flags) else float("nan")
 
 
-def mean(values: Seq[float]) -> float:
+def mean(values: Sequence[float]) -> float:
     return float(np.mean(values)) if len(values) else float("nan")
 
 
-def summary(sequences: list[Sequence], e1: list[DescribeCase], e2: list[ActCase], re: list[ReenactCase]) -> dict[str, dict[str, object]]:
+def summary(
+    sequences: list[Recording], e1: list[DescribeCase], e2: list[ActCase], re: list[ReenactCase]
+) -> dict[str, SplitSummary]:
     """Per action split: Experiment 1 success, Metrics 1-3 and the still arm's move by number of unseen
     words, and the action autoencoder's reenactment (movement, speed, DTW, still arm)."""
-    out: dict[str, dict[str, object]] = {}
-    for split in ("train", "test"):
+    out: dict[str, SplitSummary] = {}
+    for split in SPLITS:
         d = [c for c in e1 if sequences[c.index].split == split]
         a = [c for c in e2 if sequences[c.index].split == split]
         r = [c for c in re if sequences[c.index].split == split]
-        by_n = {n: [c for c in a if c.n_unseen == n] for n in range(4)}
+        by_n = {n: [c for c in a if str(c.n_unseen) == n] for n in N_UNSEEN}
         out[split] = {
             "experiment1": rate([c.success for c in d]),
             "dtw": {n: mean([c.dtw for c in cs]) for n, cs in by_n.items()},
@@ -154,7 +176,7 @@ def summary(sequences: list[Sequence], e1: list[DescribeCase], e2: list[ActCase]
     return out
 
 
-def _reenact_summary(cases: list[ReenactCase]) -> dict[str, float]:
+def _reenact_summary(cases: list[ReenactCase]) -> Reenact:
     return {
         "movement": rate([c.movement_success for c in cases]),
         "speed": rate([c.speed_success for c in cases]),
@@ -181,16 +203,20 @@ def by_parts_of_speech(cases: list[ActCase]) -> dict[str, float]:
     return {name: rate([c.achieved for c in cases if c.unseen == key]) for key, name in PARTS.items()}
 
 
-def by_unseen_word(cases: list[ActCase], fold: Fold) -> dict[str, dict[str, float]]:
+def by_unseen_word(cases: list[ActCase], fold: Fold) -> dict[str, WordScores]:
     """For each held-out word, Metrics 2 and 3 over the descriptions that contain it."""
-    out = {}
+    out: dict[str, WordScores] = {}
     for word in sorted(fold.unseen):
         cs = [c for c in cases if word in c.description]
-        out[word] = {"cases": float(len(cs)), "speed": rate([c.speed_success for c in cs]), "proxy": rate([c.achieved for c in cs])}
+        out[word] = {
+            "cases": float(len(cs)),
+            "speed": rate([c.speed_success for c in cs]),
+            "proxy": rate([c.achieved for c in cs]),
+        }
     return out
 
 
-def report(agent: Agent, sequences: list[Sequence], fold: Fold) -> dict[str, Any]:
+def report(agent: Agent, sequences: list[Recording], fold: Fold) -> Evaluation:
     """Experiments 1 and 2 and the reenactment as plain data: summary (per action split), reenact (all
     recordings), by_parts_of_speech (per split), test_by_unseen_word."""
     e1 = experiment1(agent, sequences)
@@ -200,23 +226,22 @@ def report(agent: Agent, sequences: list[Sequence], fold: Fold) -> dict[str, Any
     return {
         "summary": summary(sequences, e1, e2, re),
         "reenact": _reenact_summary(re),
-        "by_parts_of_speech": {sp: by_parts_of_speech([c for c in e2 if split[c.index] == sp]) for sp in ("train", "test")},
+        "by_parts_of_speech": {sp: by_parts_of_speech([c for c in e2 if split[c.index] == sp]) for sp in SPLITS},
         "test_by_unseen_word": by_unseen_word([c for c in e2 if split[c.index] == "test"], fold),
     }
 
 
-def checkpoint_report(path: str | os.PathLike[str], sequences: list[Sequence]) -> dict[str, Any]:
+def checkpoint_report(path: str | os.PathLike[str], sequences: list[Recording]) -> CheckpointEvaluation:
     """`report` of a checkpoint on its own fold, with `run`: the checkpoint's metadata."""
     from rprae_train import checkpoint
     from rprae_train.agent import ModelAgent
 
     model, meta = checkpoint.load_model(path)
-    run = {k: meta[k] for k in ("model", "preset", "fold", "actions", "seed", "iteration", "embeddings", "model_config", "train_config")}
-    fold = Fold(int(meta["fold"]))
-    return {"run": run, **report(ModelAgent(model), sequences, fold), "grounding": grounding(model, fold)}
+    fold = Fold(meta.fold)
+    return {"run": meta.run_record(), **report(ModelAgent(model), sequences, fold), "grounding": grounding(model, fold)}
 
 
-def grounding(model: RPRAE, fold: Fold) -> list[dict[str, Any]]:
+def grounding(model: RPRAE, fold: Fold) -> list[Grounding]:
     """Each held-out word's nearest trained word and cosine, pre-trained and as the description RAE sees it."""
     import torch
 
@@ -225,18 +250,24 @@ def grounding(model: RPRAE, fold: Fold) -> list[dict[str, Any]]:
     trained = [w for w in WORDS if w not in fold.unseen]
     with torch.no_grad():
         tables = {"pretrained": model.token_vectors.numpy(), "retrofitted": model.token_table().numpy()}
-    out: list[dict[str, Any]] = []
-    for w in sorted(fold.unseen):
-        row: dict[str, Any] = {"word": w, "group": group_of(w)}
-        for name, table in tables.items():
-            unit = table / np.linalg.norm(table, axis=1, keepdims=True)
-            sims = unit[[TOKENS.index(t) for t in trained]] @ unit[TOKENS.index(w)]
-            row[name] = {"nearest": trained[int(sims.argmax())], "cosine": float(sims.max())}
-        out.append(row)
-    return out
+
+    def nearest(table: np.ndarray, w: str) -> Nearest:
+        unit = table / np.linalg.norm(table, axis=1, keepdims=True)
+        sims = unit[[TOKENS.index(t) for t in trained]] @ unit[TOKENS.index(w)]
+        return {"nearest": trained[int(sims.argmax())], "cosine": float(sims.max())}
+
+    return [
+        {
+            "word": w,
+            "group": group_of(w),
+            "pretrained": nearest(tables["pretrained"], w),
+            "retrofitted": nearest(tables["retrofitted"], w),
+        }
+        for w in sorted(fold.unseen)
+    ]
 
 
-def bundle_report(path: str | os.PathLike[str], sequences: list[Sequence]) -> dict[str, Any]:
+def bundle_report(path: str | os.PathLike[str], sequences: list[Recording]) -> Evaluation:
     """`report` of an exported bundle (run by onnxruntime) on the fold it was trained on."""
     import rprae_rt
     from rprae_train.agent import BundleAgent

@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import os
 import warnings
 from pathlib import Path
 from typing import Any
@@ -30,10 +29,12 @@ import numpy as np
 import torch
 from torch import nn
 
+from rprae_rt import nao
+from rprae_rt._files import write_text
 from rprae_rt.bundle import GRAPHS, sha256
 from rprae_rt.manifest import FORMAT_VERSION, Manifest
+from rprae_rt.nao import Recording
 from rprae_train import checkpoint
-from rprae_train.data import ARRANGEMENTS, Sequence
 from rprae_train.embeddings import Embeddings, frequent_words
 from rprae_train.folds import Fold
 from rprae_train.model import DESCRIPTION_LENGTH, RPRAE
@@ -58,7 +59,9 @@ class _DescriptionEncoder(nn.Module):
     def __init__(self, m: RPRAE) -> None:
         super().__init__()
         enc = m.description.encoder
-        self.lstm = nn.LSTM(enc.forward_lstm.input_size, enc.forward_lstm.hidden_size, batch_first=True, bidirectional=True)
+        self.lstm = nn.LSTM(
+            enc.forward_lstm.input_size, enc.forward_lstm.hidden_size, batch_first=True, bidirectional=True
+        )
         with torch.no_grad():
             for name, value in enc.forward_lstm.named_parameters():
                 getattr(self.lstm, name).copy_(value)
@@ -104,7 +107,9 @@ class _ActionDecoder(nn.Module):
         stop_h, stop_z = a.stop.weight[:, :units], a.stop.weight[:, units:]
         self.register_buffer("head_weight", torch.cat([a.out.weight, 0.5 * stop_h]).T.detach().clone())
         self.register_buffer("head_bias", torch.cat([a.out.bias, 0.5 * a.stop.bias]).detach().clone())
-        self.register_buffer("stop_z", torch.cat([torch.zeros(joints, stop_z.shape[1]), 0.5 * stop_z]).T.detach().clone())
+        self.register_buffer(
+            "stop_z", torch.cat([torch.zeros(joints, stop_z.shape[1]), 0.5 * stop_z]).T.detach().clone()
+        )
 
     def forward(self, z: torch.Tensor, start: torch.Tensor, image: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         steps, units, joints = self.m.cfg.max_steps, self.m.cfg.units, self.m.cfg.n_joints
@@ -113,7 +118,9 @@ class _ActionDecoder(nn.Module):
         row = torch.cat([start, torch.zeros_like(start[:, :1])], dim=1)  # stop probability 0.5, unused
         rows = [row]
         for _ in range(1, steps):
-            gates = torch.addmm(self.bias, torch.cat([row, image, h], dim=1), self.weight).tanh() * self.scale + self.shift
+            gates = (
+                torch.addmm(self.bias, torch.cat([row, image, h], dim=1), self.weight).tanh() * self.scale + self.shift
+            )
             i, f, g, o = torch.split(gates, units, dim=1)
             c = f * c + i * g
             h = o * c.tanh()
@@ -144,39 +151,85 @@ class _DescriptionDecoder(nn.Module):
         return self.m.description.decode(z, self.table).argmax(dim=2)
 
 
-def _graphs(m: RPRAE) -> dict[str, tuple[nn.Module, tuple[torch.Tensor, ...], list[str], list[str], dict[str, dict[int, str]]]]:
+def _graphs(
+    m: RPRAE,
+) -> dict[str, tuple[nn.Module, tuple[torch.Tensor, ...], list[str], list[str], dict[str, dict[int, str]]]]:
     e, z = m.cfg.embed_dim, m.cfg.z_dim
     b = {0: "batch"}
     return {
-        "retrofit.onnx": (_Retrofit(m), (torch.zeros(3, e),), ["vectors"], ["embedded"], {"vectors": {0: "n"}, "embedded": {0: "n"}}),
-        "description_encoder.onnx": (_DescriptionEncoder(m), (torch.zeros(2, DESCRIPTION_LENGTH, e),), ["words"], ["z"], {"words": b, "z": b}),
+        "retrofit.onnx": (
+            _Retrofit(m),
+            (torch.zeros(3, e),),
+            ["vectors"],
+            ["embedded"],
+            {"vectors": {0: "n"}, "embedded": {0: "n"}},
+        ),
+        "description_encoder.onnx": (
+            _DescriptionEncoder(m),
+            (torch.zeros(2, DESCRIPTION_LENGTH, e),),
+            ["words"],
+            ["z"],
+            {"words": b, "z": b},
+        ),
         "action_decoder.onnx": (
-            _ActionDecoder(m), (torch.zeros(2, z), torch.zeros(2, 10), torch.zeros(2, 10)), ["z", "start", "image"], ["joints", "stop"],
+            _ActionDecoder(m),
+            (torch.zeros(2, z), torch.zeros(2, 10), torch.zeros(2, 10)),
+            ["z", "start", "image"],
+            ["joints", "stop"],
             {"z": b, "start": b, "image": b, "joints": b, "stop": b},
         ),
         "action_encoder.onnx": (
-            _ActionEncoder(m), (torch.zeros(2, 30, 10), torch.zeros(2, 10), torch.tensor([30, 20])), ["joints", "image", "lengths"], ["z"],
+            _ActionEncoder(m),
+            (torch.zeros(2, 30, 10), torch.zeros(2, 10), torch.tensor([30, 20])),
+            ["joints", "image", "lengths"],
+            ["z"],
             {"joints": {0: "batch", 1: "steps"}, "image": b, "lengths": b, "z": b},
         ),
-        "description_decoder.onnx": (_DescriptionDecoder(m), (torch.zeros(2, z),), ["z"], ["tokens"], {"z": b, "tokens": b}),
+        "description_decoder.onnx": (
+            _DescriptionDecoder(m),
+            (torch.zeros(2, z),),
+            ["z"],
+            ["tokens"],
+            {"z": b, "tokens": b},
+        ),
     }
 
 
-def export_bundle(ckpt: Path, emb: Embeddings, sequences: list[Sequence], out: Path, *, n_frequent: int = 50_000) -> Path:
-    """Write the bundle folder `out` (its manifest last, atomically); returns the manifest's path."""
+def export_bundle(
+    ckpt: Path, emb: Embeddings, recordings: list[Recording] | None, out: Path, *, n_frequent: int = 50_000
+) -> Path:
+    """Write the bundle folder `out` (its manifest last, atomically); returns the manifest's path.
+
+    The scenes and the initial posture come from the checkpoint, or from `recordings` for a checkpoint
+    written before it stored them."""
     model, meta = checkpoint.load_model(ckpt)
-    if emb.record().to_dict() != meta["embeddings"]:
-        raise ValueError(f"{ckpt} was trained with embeddings {meta['embeddings']}, not {emb.record().to_dict()}")
+    if emb.record().to_dict() != meta.embeddings:
+        raise ValueError(f"{ckpt} was trained with embeddings {meta.embeddings}, not {emb.record().to_dict()}")
+    scenes, posture = meta.scenes, meta.initial_posture
+    if scenes is None or posture is None:
+        if recordings is None:
+            raise ValueError(
+                f"{ckpt} does not store the scenes and the initial posture: give the dataset (--data) to compute them"
+            )
+        scenes, posture = nao.scenes(recordings), nao.initial_posture(recordings)
     out.mkdir(parents=True, exist_ok=True)
     graphs = _graphs(model)
     assert tuple(graphs) == GRAPHS, "the runtime expects these graphs"
     with torch.no_grad(), warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the exporter's notes on tracing
         for name, (module, args, inputs, outputs, axes) in graphs.items():
-            torch.onnx.export(module.eval(), args, str(out / name), input_names=inputs, output_names=outputs, dynamic_axes=axes, opset_version=OPSET, dynamo=False)
+            torch.onnx.export(
+                module.eval(),
+                args,
+                str(out / name),
+                input_names=inputs,
+                output_names=outputs,
+                dynamic_axes=axes,
+                opset_version=OPSET,
+                dynamo=False,
+            )
     words = frequent_words(emb, n_frequent)
     np.save(out / "embeddings.npy", emb.table(words).astype(np.float16))
-    scenes = {f"{l},{r}": np.mean([s.image for s in sequences if (s.left_color, s.right_color) == (l, r)], axis=0).tolist() for l, r in ARRANGEMENTS}
     files = {name: sha256(out / name) for name in (*GRAPHS, "embeddings.npy")}
     manifest = Manifest(
         format_version=FORMAT_VERSION,
@@ -186,15 +239,15 @@ def export_bundle(ckpt: Path, emb: Embeddings, sequences: list[Sequence], out: P
         bos_eos=emb.bos_eos().astype(float).tolist(),
         tokens=list(TOKENS),
         bos_eos_token=BOS_EOS,
-        trained_words=[w for w in WORDS if w not in _held_out(meta)],
+        trained_words=[w for w in WORDS if w not in Fold(meta.fold).unseen],
         groups={w: group_of(w) for w in WORDS},
         parts_of_speech={pos: list(groups) for pos, groups in PARTS_OF_SPEECH.items()},
         colors=list(COLORS),
         max_steps=model.cfg.max_steps,
         stop_threshold=model.cfg.stop_threshold,
         scenes=scenes,
-        initial_posture=np.mean([s.joints[0] for s in sequences], axis=0).astype(float).tolist(),
-        training={k: meta.get(k) for k in ("model", "preset", "fold", "actions", "seed", "model_config", "train_config", "embeddings", "iteration")},
+        initial_posture=posture,
+        training=meta.run_record(),
         evaluation={},  # add_evaluation fills it
     )
     path = out / "manifest.json"
@@ -202,7 +255,7 @@ def export_bundle(ckpt: Path, emb: Embeddings, sequences: list[Sequence], out: P
     return path
 
 
-def add_evaluation(manifest_path: Path, sequences: list[Sequence]) -> dict[str, Any]:
+def add_evaluation(manifest_path: Path, sequences: list[Recording]) -> dict[str, Any]:
     """Evaluate the bundle itself (onnxruntime) on the fold it was trained on and store the result in its manifest."""
     from rprae_train import evaluate
 
@@ -219,7 +272,10 @@ def add_evaluation(manifest_path: Path, sequences: list[Sequence]) -> dict[str, 
         "test_by_unseen_word": result["test_by_unseen_word"],
     }
     if training["actions"] == "all" and training["fold"] == 0:
-        evaluation["note"] = "trained on every action and word: these scores are fits, not estimates; the cross-validation report (docs/reproduction/report.md) estimates unseen words"
+        evaluation["note"] = (
+            "trained on every action and word: these scores are fits, not estimates; the "
+            "cross-validation report (docs/reproduction/report.md) estimates unseen words"
+        )
     manifest = dataclasses.replace(manifest, evaluation=_no_nan(evaluation))
     _write_manifest(manifest_path, manifest)
     return dict(manifest.evaluation)
@@ -236,10 +292,4 @@ def _no_nan(value: Any) -> Any:
 
 def _write_manifest(path: Path, manifest: Manifest) -> None:
     Manifest.from_dict(json.loads(json.dumps(manifest.to_dict())))  # what the runtime will check
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(manifest.to_dict(), indent=1, allow_nan=False))
-    os.replace(tmp, path)
-
-
-def _held_out(meta: dict[str, Any]) -> frozenset[str]:
-    return Fold(int(meta["fold"])).unseen
+    write_text(path, json.dumps(manifest.to_dict(), indent=1, allow_nan=False))

@@ -11,21 +11,21 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence as Seq
+from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 
+from rprae_rt._files import atomic
+from rprae_train.plan import CHECKPOINT, RunSpec, Settings
 from rprae_train.synonyms import GROUPS, TOKENS, group_of, word_set
 
-if TYPE_CHECKING:
-    from rprae_train.reproduce import RunSpec, Settings
+_GROUP_COLORS = dict(
+    zip(GROUPS, ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:olive", "gold", "tab:purple", "tab:cyan"))
+)
 
-_GROUP_COLORS = dict(zip(GROUPS, ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:olive", "gold", "tab:purple", "tab:cyan")))
 
-
-def draw(settings: Settings, runs: Seq[RunSpec]) -> dict[str, Path]:
+def draw(settings: Settings, runs: Sequence[RunSpec]) -> dict[str, Path]:
     """Figures for the first fold of the plan with its first embeddings; {} when that fold has no rPRAE run."""
     import matplotlib
 
@@ -35,9 +35,11 @@ def draw(settings: Settings, runs: Seq[RunSpec]) -> dict[str, Path]:
     first = next((r for r in runs if r.label == "rprae"), None)
     if first is None:
         return {}
-    prae = next((r for r in runs if r.label == "prae" and (r.fold, r.embeddings) == (first.fold, first.embeddings)), None)
-    model, _ = checkpoint.load_model(settings.folder(first) / "checkpoint.pt")
-    folder = settings.out / "figures"
+    prae = next(
+        (r for r in runs if r.label == "prae" and (r.fold, r.embeddings) == (first.fold, first.embeddings)), None
+    )
+    model, _ = checkpoint.load_model(settings.folder(first) / CHECKPOINT)
+    folder = settings.figures
     folder.mkdir(parents=True, exist_ok=True)
     unseen = word_set(first.fold)
     original = model.token_vectors.numpy()
@@ -90,17 +92,19 @@ def trajectories(settings: Settings, rprae: RunSpec, prae: RunSpec, path: Path) 
     with seen words, and its first test action described with unseen words only."""
     import matplotlib.pyplot as plt
 
-    from rprae_train import data
+    from rprae_rt import nao
     from rprae_train.agent import ModelAgent
     from rprae_train.folds import Fold
 
-    sequences = data.load(settings.data)
+    sequences = nao.load(settings.data)
     fold = Fold(rprae.fold)
     train_seq = next(s for s in sequences if s.split == "train")
     test_seq = next(s for s in sequences if s.split == "test")
-    cases = [(train_seq, next(fold.descriptions(train_seq, seen=True)), "seen words, training action"),
-             (test_seq, next(fold.descriptions(test_seq, seen=False)), "all words unseen, test action")]
-    agents = [(spec, ModelAgent.from_checkpoint(settings.folder(spec) / "checkpoint.pt")) for spec in (rprae, prae)]
+    cases = [
+        (train_seq, next(fold.descriptions(train_seq, seen=True)), "seen words, training action"),
+        (test_seq, next(fold.descriptions(test_seq, seen=False)), "all words unseen, test action"),
+    ]
+    agents = [(spec, ModelAgent.from_checkpoint(settings.folder(spec) / CHECKPOINT)) for spec in (rprae, prae)]
     fig, axes = plt.subplots(2, 2, figsize=(13, 9), sharey=True)
     for row, (seq, description, what) in zip(axes, cases):
         for ax, (spec, agent) in zip(row, agents):
@@ -108,7 +112,11 @@ def trajectories(settings: Settings, rprae: RunSpec, prae: RunSpec, path: Path) 
             for j in range(seq.joints.shape[1]):
                 line = ax.plot(generated[:, j], lw=1.5)[0]
                 ax.plot(seq.joints[:, j], lw=1, ls="--", color=line.get_color())
-            ax.set_title(f"{spec.label}: \"{' '.join(description)}\" ({what}), pattern {seq.pattern}\n{len(generated)} steps generated, {len(seq.joints)} recorded", fontsize=9)
+            ax.set_title(
+                f'{spec.label}: "{" ".join(description)}" ({what}), pattern {seq.pattern}\n{len(generated)} '
+                f"steps generated, {len(seq.joints)} recorded",
+                fontsize=9,
+            )
             ax.set_xlabel("step")
         row[0].set_ylabel("joint angle (normalized)")
     fig.suptitle(f"fold {rprae.fold}: solid generated, dashed recorded (session {train_seq.session})")
@@ -130,8 +138,7 @@ def _cosine(table: np.ndarray) -> np.ndarray:
 def _save(fig: object, path: Path) -> Path:
     import matplotlib.pyplot as plt
 
-    tmp = path.with_name(path.stem + ".tmp.png")
-    fig.savefig(tmp, dpi=110, bbox_inches="tight")  # type: ignore[attr-defined]
+    with atomic(path) as tmp:
+        fig.savefig(tmp, dpi=110, bbox_inches="tight")  # type: ignore[attr-defined]
     plt.close(fig)  # type: ignore[arg-type]
-    tmp.replace(path)
     return path

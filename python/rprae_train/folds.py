@@ -19,7 +19,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Literal
 
-from rprae_train.data import Sequence
+from rprae_rt.nao import Recording
 from rprae_train.synonyms import GROUPS, N_SETS, word_set
 
 Description = tuple[str, str, str]
@@ -47,7 +47,7 @@ class Fold:
         ws = GROUPS[group]
         return ws if seen is None else tuple(w for w in ws if (w not in self.unseen) == seen)
 
-    def descriptions(self, seq: Sequence, *, seen: bool | None = None) -> Iterator[Description]:
+    def descriptions(self, seq: Recording, *, seen: bool | None = None) -> Iterator[Description]:
         """Every description of `seq`'s action: verb x adjective x adverb synonyms."""
         verbs, adjectives, adverbs = (self.words(g, seen=seen) for g in seq.groups)
         return itertools.product(verbs, adjectives, adverbs)
@@ -55,13 +55,18 @@ class Fold:
     def n_unseen(self, description: Description) -> int:
         return sum(w in self.unseen for w in description)
 
-    def training_pairs(self, sequences: list[Sequence], actions: Actions = "train") -> list[tuple[int, Description]]:
+    def training_pairs(self, sequences: list[Recording], actions: Actions = "train") -> list[tuple[int, Description]]:
         """(index into `sequences`, description) for every training action (or every action) and seen description."""
         if actions not in ("train", "all"):
             raise ValueError(f"actions must be 'train' or 'all', got {actions!r}")
-        return [(i, d) for i, s in enumerate(sequences) if actions == "all" or s.split == "train" for d in self.descriptions(s, seen=True)]
+        return [
+            (i, d)
+            for i, s in enumerate(sequences)
+            if actions == "all" or s.split == "train"
+            for d in self.descriptions(s, seen=True)
+        ]
 
-    def description_counts(self, sequences: list[Sequence], session: str) -> Counter[tuple[str, bool]]:
+    def description_counts(self, sequences: list[Recording], session: str) -> Counter[tuple[str, bool]]:
         """Table II for one session: (action split, description fully seen?) -> number of description patterns."""
         counts: Counter[tuple[str, bool]] = Counter()
         for s in sequences:

@@ -39,15 +39,21 @@ def binding(z_act: torch.Tensor, z_dsc: torch.Tensor, same: torch.Tensor, margin
 
 
 def compute(
-    model: RPRAE, batch: Batch, *, action: bool = True, noise: torch.Tensor | None = None, weights: LossWeights = LossWeights(), detach_stop: bool = True
+    model: RPRAE,
+    batch: Batch,
+    *,
+    action: bool = True,
+    noise: torch.Tensor | None = None,
+    weights: LossWeights = LossWeights(),
+    detach_stop: bool = True,
 ) -> dict[str, torch.Tensor]:
     """The losses of one batch, unweighted; 'total' is their sum by `weights`. Profiler labels name the parts.
 
-    With ``action=False`` (an iteration that updates only the retrofit layer)
-    the action branch is not decoded and z_act is a constant: neither the
-    joint nor the stop loss reaches the retrofit layer, so its gradient is the
-    same, and an iteration costs about half. `noise` goes to `RPRAE.token_table`;
-`detach_stop` to `ActionRAE.decode`.
+        With ``action=False`` (an iteration that updates only the retrofit layer)
+        the action branch is not decoded and z_act is a constant: neither the
+        joint nor the stop loss reaches the retrofit layer, so its gradient is the
+        same, and an iteration costs about half. `noise` goes to `RPRAE.token_table`;
+    `detach_stop` to `ActionRAE.decode`.
     """
     with record_function("description forward"):
         table = model.token_table(noise)
@@ -64,7 +70,9 @@ def compute(
             t = torch.arange(steps, device=joints.device)[None, :]
             rows = (t >= 1) & (t < batch.lengths[:, None])  # generated rows that exist in the recording
             out["action"] = ((joints - batch.joints) ** 2)[rows].mean()
-            out["stop"] = F.binary_cross_entropy_with_logits(stop_logits[:, 1:], (t[:, 1:] >= batch.lengths[:, None] - 1).float())
+            out["stop"] = F.binary_cross_entropy_with_logits(
+                stop_logits[:, 1:], (t[:, 1:] >= batch.lengths[:, None] - 1).float()
+            )
 
     with record_function("binding forward"):
         same = batch.pattern[:, None] == batch.pattern[None, :]

@@ -19,18 +19,18 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence as Seq
+from collections.abc import Sequence
 
 import numpy as np
 
 from rprae_rt import dtw
-from rprae_rt.nao import movement
+from rprae_rt.nao import Recording, movement
 from rprae_train.synonyms import BOS_EOS, SPEEDS, VERBS, group_of
 
 SPEED_THRESHOLD = 30  # steps
 
 
-def description_success(words: Seq[str], groups: tuple[str, str, str]) -> bool:
+def description_success(words: Sequence[str], groups: tuple[str, str, str]) -> bool:
     """words (4 tokens: verb, adjective, adverb, EOS) name the groups of `groups` in order."""
     if len(words) != 4 or words[3] != BOS_EOS or BOS_EOS in words[:3]:
         return False
@@ -69,9 +69,27 @@ def still_arm_motion(joints: np.ndarray, arm: str) -> float:
     return float(np.abs(still - still[0]).max())
 
 
-def nearest_patterns(generated: list[np.ndarray], recordings: list[np.ndarray], patterns: Seq[int]) -> np.ndarray:
+def nearest_patterns(generated: list[np.ndarray], recordings: list[np.ndarray], patterns: Sequence[int]) -> np.ndarray:
     """For each generated trajectory, the pattern of its DTW-nearest recording (default DTW)."""
     dist = dtw.matrix(generated, recordings)
     nearest: np.ndarray = np.asarray(patterns)[dist.argmin(axis=1)]
     return nearest
 
+
+def recording_distances(recordings: list[Recording]) -> dict[str, float]:
+    """Mean DTW between two recordings of the same pattern (other sessions), of the same verb and arm at the
+    other speed, and of another verb or arm: what the data allows Metric 1 to reach, and why the proxy reads
+    the speed from the length."""
+    d = dtw.matrix([r.joints for r in recordings])
+    pattern = np.array([r.pattern for r in recordings])
+    move = np.array([f"{r.verb}-{r.arm}" for r in recordings])
+    speed = np.array([r.speed for r in recordings])
+    off = ~np.eye(len(recordings), dtype=bool)
+    same_pattern = (pattern[:, None] == pattern[None, :]) & off
+    other_speed = (move[:, None] == move[None, :]) & (speed[:, None] != speed[None, :])
+    other = move[:, None] != move[None, :]
+    return {
+        "same pattern": float(d[same_pattern].mean()),
+        "other speed": float(d[other_speed].mean()),
+        "other": float(d[other].mean()),
+    }

@@ -24,7 +24,7 @@ import torch
 from torch import nn
 
 from rprae_train.config import ModelConfig
-from rprae_train.synonyms import TOKENS, BOS_EOS
+from rprae_train.synonyms import BOS_EOS, TOKENS
 
 BOS_EOS_ID = TOKENS.index(BOS_EOS)
 DESCRIPTION_LENGTH = 5  # <BOS> verb adjective adverb <EOS>
@@ -96,7 +96,9 @@ class DescriptionRAE(nn.Module):
         z: torch.Tensor = self.encoder(words, lengths)
         return z
 
-    def decode(self, z: torch.Tensor, table: torch.Tensor, targets: torch.Tensor | None = None, steps: int = 4) -> torch.Tensor:
+    def decode(
+        self, z: torch.Tensor, table: torch.Tensor, targets: torch.Tensor | None = None, steps: int = 4
+    ) -> torch.Tensor:
         """Logits (B, steps, 41). `table` (41, E) holds the retrofitted token embeddings;
         with `targets` (B, steps) the previous target word is fed back, else the argmax."""
         h, c = self.init_state(z)
@@ -126,7 +128,9 @@ class ActionRAE(nn.Module):
         z: torch.Tensor = self.encoder(x, lengths)
         return z
 
-    def decode(self, z: torch.Tensor, start: torch.Tensor, image: torch.Tensor, steps: int, detach_stop: bool = True) -> tuple[torch.Tensor, torch.Tensor]:
+    def decode(
+        self, z: torch.Tensor, start: torch.Tensor, image: torch.Tensor, steps: int, detach_stop: bool = True
+    ) -> tuple[torch.Tensor, torch.Tensor]:
         """From the initial posture `start` (B, 10), each step fed its own previous joints:
         joints (B, steps, 10) with row 0 = start, and stop logits (B, steps) (index 0 unused, 0).
 
@@ -151,7 +155,9 @@ class RPRAE(nn.Module):
     def __init__(self, cfg: ModelConfig, token_vectors: torch.Tensor) -> None:
         super().__init__()
         if token_vectors.shape != (cfg.n_tokens, cfg.embed_dim):
-            raise ValueError(f"token_vectors must be ({cfg.n_tokens}, {cfg.embed_dim}), got {tuple(token_vectors.shape)}")
+            raise ValueError(
+                f"token_vectors must be ({cfg.n_tokens}, {cfg.embed_dim}), got {tuple(token_vectors.shape)}"
+            )
         self.cfg = cfg
         self.register_buffer("token_vectors", token_vectors.float().clone())
         self.retrofit = Retrofit(cfg.embed_dim, cfg.retrofit_hidden) if cfg.retrofit else None

@@ -31,7 +31,9 @@ class RetrofitNoise:
     projector: torch.Tensor  # (E, E): onto the directions that do not separate trained groups
 
     @classmethod
-    def fit(cls, vectors: torch.Tensor, fold: Fold, fraction: float, parts: Iterable[str] = PARTS_OF_SPEECH) -> RetrofitNoise:
+    def fit(
+        cls, vectors: torch.Tensor, fold: Fold, fraction: float, parts: Iterable[str] = PARTS_OF_SPEECH
+    ) -> RetrofitNoise:
         """`vectors` (41, E) the tokens' pre-trained vectors; only the fold's trained words shape the noise,
         and only words of `parts` (verb, adjective, adverb) get it."""
         v = vectors.double()
@@ -53,7 +55,9 @@ class RetrofitNoise:
 
     def sample(self, generator: torch.Generator) -> torch.Tensor:
         """(41, E) noise to add to the pre-trained vectors for one iteration."""
-        return (torch.randn(self.scale.shape[0], self.projector.shape[0], generator=generator) * self.scale) @ self.projector
+        return (
+            torch.randn(self.scale.shape[0], self.projector.shape[0], generator=generator) * self.scale
+        ) @ self.projector
 
 
 def _rival(word: str, other: str) -> bool:

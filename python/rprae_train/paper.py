@@ -41,7 +41,10 @@ def tables(path: Path = FILE) -> Tables:
         experiment1={s: raw["table_III_description_success_percent"][key] / 100 for s, key in SPLITS.items()},
         dtw=per_split(raw["table_IV_dtw"], lambda row: {n: (float(row[n][0]), float(row[n][1])) for n in N_UNSEEN}),
         speed=per_split(raw["table_V_speed_success_percent"], lambda row: {n: row[n] / 100 for n in N_UNSEEN}),
-        achievement=per_split(raw["table_VI_task_achievement_percent"], lambda row: {c: v / 100 for c, v in zip(columns, row, strict=True)}),
+        achievement=per_split(
+            raw["table_VI_task_achievement_percent"],
+            lambda row: {c: v / 100 for c, v in zip(columns, row, strict=True)},
+        ),
         columns=columns,
         source=str(raw["source"]),
     )

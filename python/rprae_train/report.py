@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import platform
 import time
-from collections.abc import Callable, Sequence as Seq
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -17,11 +17,11 @@ from typing import Any
 import numpy as np
 
 from rprae_train import paper
-from rprae_train.reproduce import RunSpec, Settings
+from rprae_train.plan import RunSpec, Settings
+from rprae_train.results import N_UNSEEN, RunResult
 
-Result = dict[str, Any]
+Pick = Callable[[RunResult], float]
 LABELS = {"rprae": "rPRAE", "prae": "PRAE", "rprae-joint": "rPRAE, joint schedule (ablation)"}
-N_UNSEEN = ("0", "1", "2", "3")
 SPLITS = (("train", "training actions"), ("test", "test actions"))
 
 
@@ -29,10 +29,11 @@ SPLITS = (("train", "training actions"), ("test", "test actions"))
 class Context:
     settings: Settings
     runs: list[RunSpec]
-    results: dict[str, Result]
+    results: dict[str, RunResult]
     figures: dict[str, Path]
     jobs: int
     seconds: float  # wall time of the invocation that wrote the report
+    distances: dict[str, float]  # metrics.recording_distances of the data
 
 
 def render(ctx: Context) -> str:
@@ -43,10 +44,21 @@ def render(ctx: Context) -> str:
         _targets(ctx),
         _reenactment(ctx),
         _table3(ctx),
-        _by_unseen(ctx, "Table IV: DTW between generated and recorded trajectories (Metric 1, lower is better)", "dtw", _number, _paper_dtw),
+        _by_unseen(
+            ctx,
+            "Table IV: DTW between generated and recorded trajectories (Metric 1, lower is better)",
+            "dtw",
+            _number,
+            _paper_dtw,
+        ),
         _by_unseen(ctx, "Table V: speed success (Metric 2)", "speed", _percent, _paper_speed),
         _table6(ctx),
-        _by_unseen(ctx, "The still arm: how far the arm that should stay still moves (normalized units; recordings about 0.02)", "still", _number),
+        _by_unseen(
+            ctx,
+            "The still arm: how far the arm that should stay still moves (normalized units; recordings about 0.02)",
+            "still",
+            _number,
+        ),
         _embeddings(ctx),
         _per_word(ctx),
         _grounding(ctx),
@@ -67,25 +79,41 @@ def _groups(ctx: Context) -> list[tuple[str, str]]:
     return list(seen)
 
 
-def _values(ctx: Context, label: str, embeddings: str, pick: Callable[[Result], float]) -> list[float]:
-    return [pick(ctx.results[r.name]) for r in ctx.runs if (r.label, r.embeddings) == (label, embeddings) and r.name in ctx.results]
+def at(*path: str) -> Pick:
+    """The number at `path` in a run's result, e.g. at("summary", "test", "dtw", "0")."""
+
+    def pick(result: RunResult) -> float:
+        value: Any = result
+        for key in path:
+            value = value[key]
+        return float(value)
+
+    return pick
 
 
-def _stats(values: Seq[float]) -> tuple[float, float]:
+def _values(ctx: Context, label: str, embeddings: str, pick: Pick) -> list[float]:
+    return [
+        pick(ctx.results[r.name])
+        for r in ctx.runs
+        if (r.label, r.embeddings) == (label, embeddings) and r.name in ctx.results
+    ]
+
+
+def _stats(values: Sequence[float]) -> tuple[float, float]:
     v = np.asarray([x for x in values if x == x], dtype=float)  # NaN: a cell with no cases in a fold
     if len(v) == 0:
         return float("nan"), float("nan")
     return float(v.mean()), float(v.std(ddof=1)) if len(v) > 1 else 0.0
 
 
-def _percent(values: Seq[float], paper_value: float | None = None) -> str:
+def _percent(values: Sequence[float], paper_value: float | None = None) -> str:
     m, s = _stats(values)
     if m != m:
         return "–"
     return f"{100 * m:.1f} ± {100 * s:.1f}" + ("" if paper_value is None else f" ({100 * (m - paper_value):+.1f})")
 
 
-def _number(values: Seq[float], paper_value: float | None = None) -> str:
+def _number(values: Sequence[float], paper_value: float | None = None) -> str:
     m, s = _stats(values)
     if m != m:
         return "–"
@@ -137,18 +165,30 @@ def _header(ctx: Context) -> str:
         if r.name in ctx.results:
             records.setdefault(r.embeddings, ctx.results[r.name]["run"]["embeddings"])
     train_total = sum(ctx.results[r.name]["train_seconds"] for r in ctx.runs if r.name in ctx.results)
-    emb_lines = "\n".join(f"- `{k}`: {v['name']}, {v['dim']} dimensions, sha256 of the 41 tokens' vectors `{v['sha256'][:16]}…`" for k, v in records.items())
-    return f"""# rPRAE reproduction on the real NAO data
-
-Written by `{_command(ctx)}`
-on {time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}, Python {platform.python_version()}, {platform.machine()}, {_cpus()} CPUs.
-
-- Preset `{s.preset}`: model {preset.model.to_dict()}; training {preset.train.to_dict()} (PRAE: the same without the retrofit layer; the ablation: schedule `joint`).
-- Seeds {sorted({r.seed for r in ctx.runs})}; folds {folds}; {len(ctx.runs)} runs, {ctx.jobs} single-threaded processes at a time.
-- Training time, summed over runs (each run's iterations): {train_total / 60:.1f} min; wall time of the invocation that wrote this report: {ctx.seconds / 60:.1f} min (a resumed reproduction counts only its own part).
-- Embeddings:
-{emb_lines}
-- Every cell is the mean ± sample standard deviation over the runs of its model: {_over(ctx)}."""
+    emb_lines = "\n".join(
+        f"- `{k}`: {v['name']}, {v['dim']} dimensions, sha256 of the 41 tokens' vectors `{v['sha256'][:16]}…`"
+        for k, v in records.items()
+    )
+    return "\n".join(
+        [
+            "# rPRAE reproduction on the real NAO data",
+            "",
+            f"Written by `{_command(ctx)}`",
+            f"on {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, Python {platform.python_version()}, "
+            f"{platform.machine()}, {_cpus()} CPUs.",
+            "",
+            f"- Preset `{s.preset}`: model {preset.model.to_dict()}; training {preset.train.to_dict()} "
+            "(PRAE: the same without the retrofit layer; the ablation: schedule `joint`).",
+            f"- Seeds {sorted({r.seed for r in ctx.runs})}; folds {folds}; {len(ctx.runs)} "
+            f"runs, {ctx.jobs} single-threaded processes at a time.",
+            f"- Training time, summed over runs (each run's iterations): {train_total / 60:.1f} "
+            f"min; wall time of the invocation that wrote this report: {ctx.seconds / 60:.1f} "
+            "min (a resumed reproduction counts only its own part).",
+            "- Embeddings:",
+            f"{emb_lines}",
+            f"- Every cell is the mean ± sample standard deviation over the runs of its model: {_over(ctx)}.",
+        ]
+    )
 
 
 def _over(ctx: Context) -> str:
@@ -159,9 +199,12 @@ def _over(ctx: Context) -> str:
 def _paper_note() -> str:
     return (
         "## The paper's numbers\n\n"
-        f"From {paper.tables().source} (`rprae_train/paper_tables.json`). In every table the rows marked *paper* are the paper's "
-        "values, and each of our cells of a model the paper has (rPRAE, PRAE) gives in brackets our mean minus the paper's "
-        "(percentage points for rates). The paper's Table VI is a real NAO's playback; ours is the proxy (see Protocol)."
+        f"From {paper.tables().source} (`rprae_train/paper_tables.json`). In every table "
+        "the rows marked *paper* are the paper's "
+        "values, and each of our cells of a model the paper has (rPRAE, PRAE) gives in "
+        "brackets our mean minus the paper's "
+        "(percentage points for rates). The paper's Table VI is a real NAO's playback; "
+        "ours is the proxy (see Protocol)."
     )
 
 
@@ -186,19 +229,62 @@ def _cpus() -> int:
 
 
 def _protocol(ctx: Context) -> str:
-    speeds = _recording_distances(ctx.settings.data)
-    return f"""## Protocol
-
-- Data: the NAO dataset in the PRAE layout (`{ctx.settings.data}`), 432 recordings = 72 action patterns x 6 sessions; the paper's 54 training and 18 test patterns.
-- Five-fold cross-validation over word sets (Table I): fold k holds word set k out; its 8 words are in no training description and no training target. Training pairs: the 54 training patterns x 6 sessions x 64 seen descriptions = 20,736 per fold.
-- Experiment 1 (Table III): every recording is encoded by the action encoder and described; success = verb, adjective, adverb and EOS in that order, each word in the right synonym group.
-- Experiment 2 (Tables IV-VI): every description (5 x 5 x 5 synonym combinations) of every recording is encoded by the description encoder and generated by the action decoder from the recording's initial posture and image, split by how many of its words the fold held out.
-  - Metric 1: DTW between the generated trajectory (all 10 joints, initial posture included) and the paired recording (same pattern, same session): Euclidean local cost, symmetric1 steps, no window, D(n, m); no resampling, no cropping to the moving arm (`rprae_rt.dtw.distance`).
-  - Metric 2: speed success: at most 30 generated steps for a fast action, more than 30 for a slow one (the length includes the initial posture; generation stops at the first step whose stop probability is at least 0.5, or at 50 steps).
-  - Metric 3 is a proxy, not the paper's measure: the paper played the generated actions back on a real NAO (one trial per pattern) and counted a task achieved when the hand on the correct side moved in the correct direction (push/pull/slide) at an appropriate speed; we have no robot. Here a generated trajectory is achieved when its DTW-nearest recording among all 432 has the instructed verb and the arm on the side of the instructed color's cube, and its generated length gives the instructed speed (Metric 2's threshold). The speed is not read from the nearest recording because DTW warps time and hardly separates speeds: measured on the data, the mean DTW between recordings is {speeds["same pattern"]:.2f} for the same pattern in other sessions, {speeds["other speed"]:.2f} for the same verb and arm at the other speed, and {speeds["other"]:.2f} for another verb or arm.
-  - The still arm: in every recording only one arm moves; for each generated trajectory we measure the largest move of any joint of the other arm from its initial posture (the recordings: about 0.02).
-- Reenactment (the action autoencoder): every one of the 432 recordings is encoded by the action encoder and generated back by the action decoder from its own initial posture and image; read as the proxy reads it (verb and arm of the DTW-nearest recording, speed by length), with its DTW to the recording and the still arm.
-- Departures from the paper: the decoders are unidirectional LSTMs (a biLSTM cannot generate step by step); the action decoder has an end-of-action output trained on the sequence mask; the binding loss is averaged over the batch, and pairs that share the action pattern and the description's groups are not treated as unpaired; the embeddings are GloVe 6B 50d or word vectors of a sentence encoder, not the paper's word2vec 300d (GoogleNews), which cannot be obtained here; the end-of-action head reads the decoder's state detached, so that its loss trains only the head (`TrainConfig.detach_stop`; the paper does not say); the `{ctx.settings.preset}` preset{" is smaller than the paper's (see above)" if ctx.settings.preset != "paper" else " is the paper's"};{_noise(ctx)} {_over(ctx)}."""
+    speeds = ctx.distances
+    size = " is the paper's" if ctx.settings.preset == "paper" else " is smaller than the paper's (see above)"
+    return "\n".join(
+        [
+            "## Protocol",
+            "",
+            f"- Data: the NAO dataset in the PRAE layout (`{ctx.settings.data}`), 432 recordings "
+            "= 72 action patterns x 6 sessions; the paper's 54 training and 18 test patterns.",
+            "- Five-fold cross-validation over word sets (Table I): fold k holds word set "
+            "k out; its 8 words are in no training description and no training target. Training "
+            "pairs: the 54 training patterns x 6 sessions x 64 seen descriptions = 20,736 "
+            "per fold.",
+            "- Experiment 1 (Table III): every recording is encoded by the action encoder "
+            "and described; success = verb, adjective, adverb and EOS in that order, each "
+            "word in the right synonym group.",
+            "- Experiment 2 (Tables IV-VI): every description (5 x 5 x 5 synonym combinations) "
+            "of every recording is encoded by the description encoder and generated by the "
+            "action decoder from the recording's initial posture and image, split by how "
+            "many of its words the fold held out.",
+            "  - Metric 1: DTW between the generated trajectory (all 10 joints, initial posture "
+            "included) and the paired recording (same pattern, same session): Euclidean local "
+            "cost, symmetric1 steps, no window, D(n, m); no resampling, no cropping to the "
+            "moving arm (`rprae_rt.dtw.distance`).",
+            "  - Metric 2: speed success: at most 30 generated steps for a fast action, more "
+            "than 30 for a slow one (the length includes the initial posture; generation "
+            "stops at the first step whose stop probability is at least 0.5, or at 50 steps).",
+            "  - Metric 3 is a proxy, not the paper's measure: the paper played the generated "
+            "actions back on a real NAO (one trial per pattern) and counted a task achieved "
+            "when the hand on the correct side moved in the correct direction (push/pull/slide) "
+            "at an appropriate speed; we have no robot. Here a generated trajectory is achieved "
+            "when its DTW-nearest recording among all 432 has the instructed verb and the "
+            "arm on the side of the instructed color's cube, and its generated length gives "
+            "the instructed speed (Metric 2's threshold). The speed is not read from the "
+            "nearest recording because DTW warps time and hardly separates speeds: measured "
+            f"on the data, the mean DTW between recordings is {speeds['same pattern']:.2f} "
+            f"for the same pattern in other sessions, {speeds['other speed']:.2f} for the "
+            f"same verb and arm at the other speed, and {speeds['other']:.2f} for another "
+            "verb or arm.",
+            "  - The still arm: in every recording only one arm moves; for each generated "
+            "trajectory we measure the largest move of any joint of the other arm from its "
+            "initial posture (the recordings: about 0.02).",
+            "- Reenactment (the action autoencoder): every one of the 432 recordings is encoded "
+            "by the action encoder and generated back by the action decoder from its own "
+            "initial posture and image; read as the proxy reads it (verb and arm of the DTW-nearest "
+            "recording, speed by length), with its DTW to the recording and the still arm.",
+            "- Departures from the paper: the decoders are unidirectional LSTMs (a biLSTM "
+            "cannot generate step by step); the action decoder has an end-of-action output "
+            "trained on the sequence mask; the binding loss is averaged over the batch, and "
+            "pairs that share the action pattern and the description's groups are not treated "
+            "as unpaired; the embeddings are GloVe 6B 50d or word vectors of a sentence encoder, "
+            "not the paper's word2vec 300d (GoogleNews), which cannot be obtained here; the "
+            "end-of-action head reads the decoder's state detached, so that its loss trains "
+            f"only the head (`TrainConfig.detach_stop`; the paper does not say); the `{ctx.settings.preset}` "
+            f"preset{size};{_noise(ctx)} {_over(ctx)}.",
+        ]
+    )
 
 
 def _noise(ctx: Context) -> str:
@@ -208,37 +294,28 @@ def _noise(ctx: Context) -> str:
     if t.retrofit_noise == 0:
         return ""
     return (
-        f" while training, rPRAE adds Gaussian noise to the pre-trained vectors of the trained words (parts of speech: {', '.join(t.retrofit_noise_on)})"
-        f" before the retrofit layer, each noise vector about {t.retrofit_noise:g} x as long as the word's distance d to the nearest trained word"
+        " while training, rPRAE adds Gaussian noise to the pre-trained vectors of the "
+        f"trained words (parts of speech: {', '.join(t.retrofit_noise_on)})"
+        f" before the retrofit layer, each noise vector about {t.retrofit_noise:g} x as "
+        "long as the word's distance d to the nearest trained word"
         f" of another group of its part of speech (per dimension std {t.retrofit_noise:g} d / sqrt(dimensions)),"
         " kept off the directions between the trained groups (`rprae_train.noise`); the paper has no such noise;"
     )
 
 
-def _recording_distances(data: Path) -> dict[str, float]:
-    from rprae_rt import dtw
-    from rprae_train.data import load
-
-    seqs = load(data)
-    d = dtw.matrix([s.joints for s in seqs])
-    pattern = np.array([s.pattern for s in seqs])
-    move = np.array([f"{s.verb}-{s.arm}" for s in seqs])
-    speed = np.array([s.speed for s in seqs])
-    off = ~np.eye(len(seqs), dtype=bool)
-    same_pattern = (pattern[:, None] == pattern[None, :]) & off
-    other_speed = (move[:, None] == move[None, :]) & (speed[:, None] != speed[None, :])
-    other = move[:, None] != move[None, :]
-    return {"same pattern": float(d[same_pattern].mean()), "other speed": float(d[other_speed].mean()), "other": float(d[other].mean())}
-
-
 def _table3(ctx: Context) -> str:
     e1 = paper.tables().experiment1
     rows = [
-        [_name(label, e), *(_percent(_values(ctx, label, e, lambda r, sp=split: r["summary"][sp]["experiment1"]), e1[split]) for split, _ in SPLITS)]  # type: ignore[misc]
+        [
+            _name(label, e),
+            *(_percent(_values(ctx, label, e, at("summary", split, "experiment1")), e1[split]) for split, _ in SPLITS),
+        ]
         for label, e in _groups(ctx)
     ]
     rows.append(["rPRAE, *paper*", *(f"{100 * e1[split]:.1f}" for split, _ in SPLITS)])
-    return "## Table III: Experiment 1, action -> description success\n\n" + _table(["model", "training actions", "test actions"], rows)
+    return "## Table III: Experiment 1, action -> description success\n\n" + _table(
+        ["model", "training actions", "test actions"], rows
+    )
 
 
 def _by_unseen(ctx: Context, title: str, key: str, fmt: Callable[..., str], paper_cell: PaperCell | None = None) -> str:
@@ -249,21 +326,27 @@ def _by_unseen_tables(ctx: Context, key: str, fmt: Callable[..., str], paper_cel
     """One table per action split of `key` (a summary entry by number of unseen words), with the paper's rows."""
     return "\n\n".join(
         f"{words}, by number of unseen words:\n\n"
-        + _with_paper(ctx, N_UNSEEN, lambda r, n, sp=split: r["summary"][sp][key][n], fmt, paper_cell, split)  # type: ignore[misc]
+        + _with_paper(ctx, N_UNSEEN, ("summary", split, key), fmt, paper_cell, split)
         for split, words in SPLITS
     )
 
 
 def _with_paper(
-    ctx: Context, columns: Seq[str], pick: Callable[[Result, str], float], fmt: Callable[..., str], paper_cell: PaperCell | None, split: str
+    ctx: Context,
+    columns: Sequence[str],
+    path: tuple[str, ...],
+    fmt: Callable[..., str],
+    paper_cell: PaperCell | None,
+    split: str,
 ) -> str:
-    """Our rows (a cell per column, Δ to the paper's same model where it has one), then the paper's rows."""
+    """Our rows (the value at `path` + column, Δ to the paper's same model where it has one), then the paper's rows."""
+
     def ref(label: str, c: str) -> float | None:
         cell = paper_cell(split, label, c) if paper_cell else None
         return None if cell is None else cell[1]
 
     rows = [
-        [_name(label, e), *(fmt(_values(ctx, label, e, lambda r, c=c: pick(r, c)), ref(label, c)) for c in columns)]  # type: ignore[misc]
+        [_name(label, e), *(fmt(_values(ctx, label, e, at(*path, c)), ref(label, c)) for c in columns)]
         for label, e in _groups(ctx)
     ]
     if paper_cell is not None:
@@ -278,22 +361,37 @@ def _table6(ctx: Context) -> str:
     columns = paper.tables().columns
     tables = "\n\n".join(
         f"{words}, by which parts of speech were unseen:\n\n"
-        + _with_paper(ctx, columns, lambda r, c, sp=split: r["by_parts_of_speech"][sp][c], _percent, _paper_achievement, split)  # type: ignore[misc]
+        + _with_paper(ctx, columns, ("by_parts_of_speech", split), _percent, _paper_achievement, split)
         for split, words in SPLITS
     )
-    return "## Table VI: task achievement, the proxy (Metric 3)\n\n" + tables + "\n\n" + _by_unseen_tables(ctx, "proxy", _percent)
+    return (
+        "## Table VI: task achievement, the proxy (Metric 3)\n\n"
+        + tables
+        + "\n\n"
+        + _by_unseen_tables(ctx, "proxy", _percent)
+    )
 
 
 def _reenactment(ctx: Context) -> str:
     rows = []
     for label, e in _groups(ctx):
-        def cell(key: str, fmt: Callable[..., str], label: str = label, e: str = e) -> str:
-            return fmt(_values(ctx, label, e, lambda r: r["reenact"][key]))
 
-        rows.append([_name(label, e), cell("movement", _percent), cell("speed", _percent), cell("dtw", _number), cell("still", _number)])
+        def cell(key: str, fmt: Callable[..., str], label: str = label, e: str = e) -> str:
+            return fmt(_values(ctx, label, e, at("reenact", key)))
+
+        rows.append(
+            [
+                _name(label, e),
+                cell("movement", _percent),
+                cell("speed", _percent),
+                cell("dtw", _number),
+                cell("still", _number),
+            ]
+        )
     return (
         "## Reenactment: the action autoencoder on all 432 recordings\n\n"
-        "Each recording encoded and generated back from its own initial posture and image (the paper reports no such table; "
+        "Each recording encoded and generated back from its own initial posture and image "
+        "(the paper reports no such table; "
         "two recordings of the same movement are about 1.2 apart in DTW):\n\n"
         + _table(["model", "verb and arm right", "speed right", "DTW to the recording", "still arm"], rows)
     )
@@ -302,22 +400,39 @@ def _reenactment(ctx: Context) -> str:
 def _embeddings(ctx: Context) -> str:
     rows = []
     for label, e in _groups(ctx):
-        speed = [_percent(_values(ctx, label, e, lambda r, n=n: r["summary"]["test"]["speed"][n])) for n in N_UNSEEN]  # type: ignore[misc]
-        proxy = [_percent(_values(ctx, label, e, lambda r, n=n: r["summary"]["test"]["proxy"][n])) for n in N_UNSEEN]  # type: ignore[misc]
+        speed = [_percent(_values(ctx, label, e, at("summary", "test", "speed", n))) for n in N_UNSEEN]
+        proxy = [_percent(_values(ctx, label, e, at("summary", "test", "proxy", n))) for n in N_UNSEEN]
         rows.append([_name(label, e), *speed, *proxy])
     header = ["model", *(f"speed {n}" for n in N_UNSEEN), *(f"proxy {n}" for n in N_UNSEEN)]
     best = winner(ctx.runs, ctx.results)
-    verdict = f"Winner (rPRAE's mean speed success over 1-3 unseen words on test actions, ties by the proxy): `{best}`." if best else ""
-    return "## Which pre-trained embeddings\n\nMetrics 2 and 3 on test actions by number of unseen words, every fold:\n\n" + _table(header, rows) + "\n\n" + verdict
+    verdict = (
+        f"Winner (rPRAE's mean speed success over 1-3 unseen words on test actions, ties by the proxy): `{best}`."
+        if best
+        else ""
+    )
+    return (
+        "## Which pre-trained embeddings\n\nMetrics 2 and 3 on test actions by number of unseen words, every fold:\n\n"
+        + _table(header, rows)
+        + "\n\n"
+        + verdict
+    )
 
 
-def winner(runs: Seq[RunSpec], results: dict[str, Result]) -> str | None:
-    """The embeddings whose rPRAE reads unseen words best: mean Metric 2 over 1-3 unseen words on test actions, then Metric 3."""
+def winner(runs: Sequence[RunSpec], results: dict[str, RunResult]) -> str | None:
+    """The embeddings whose rPRAE reads unseen words best: mean Metric 2 over 1-3
+    unseen words on test actions, then Metric 3."""
     scores: dict[str, tuple[float, float]] = {}
     for e in dict.fromkeys(r.embeddings for r in runs if r.label == "rprae"):
-        done = [results[r.name]["summary"]["test"] for r in runs if (r.label, r.embeddings) == ("rprae", e) and r.name in results]
+        done = [
+            results[r.name]["summary"]["test"]
+            for r in runs
+            if (r.label, r.embeddings) == ("rprae", e) and r.name in results
+        ]
         if done:
-            scores[e] = tuple(float(np.nanmean([t[k][n] for t in done for n in N_UNSEEN[1:]])) for k in ("speed", "proxy"))  # type: ignore[assignment]
+            speed, proxy = (
+                float(np.nanmean([t[k][n] for t in done for n in N_UNSEEN[1:]])) for k in ("speed", "proxy")
+            )
+            scores[e] = (speed, proxy)
     return max(scores, key=lambda e: scores[e]) if scores else None
 
 
@@ -331,19 +446,27 @@ def _per_word(ctx: Context) -> str:
     for w, fold in sorted(words.items(), key=lambda x: (x[1], x[0])):
         cells = []
         for label, e in _groups(ctx):
-            found = [ctx.results[r.name]["test_by_unseen_word"][w] for r in ctx.runs if (r.label, r.embeddings, r.fold) == (label, e, fold) and r.name in ctx.results]
-            speed, proxy = (float(np.mean([c[k] for c in found])) for k in ("speed", "proxy")) if found else (float("nan"),) * 2
+            found = [
+                ctx.results[r.name]["test_by_unseen_word"][w]
+                for r in ctx.runs
+                if (r.label, r.embeddings, r.fold) == (label, e, fold) and r.name in ctx.results
+            ]
+            speed, proxy = (
+                (float(np.mean([c[k] for c in found])) for k in ("speed", "proxy")) if found else (float("nan"),) * 2
+            )
             cells.append(f"{100 * speed:.0f} / {100 * proxy:.0f}" if found else "–")
         rows.append([w, str(fold), *cells])
     header = ["held-out word", "fold", *(_name(label, e) for label, e in _groups(ctx))]
     return (
-        "## Per held-out word\n\nSpeed success / proxy (%) on test actions over the descriptions that contain the word, "
-        f"from the fold that held it out (mean over seeds where there are several):\n\n" + _table(header, rows)
+        "## Per held-out word\n\nSpeed success / proxy (%) on test actions over the descriptions "
+        "that contain the word, "
+        "from the fold that held it out (mean over seeds where there are several):\n\n" + _table(header, rows)
     )
 
 
 def _grounding(ctx: Context) -> str:
-    """Each held-out word's nearest trained word (cosine) before and after rPRAE's retrofitting, from its run's evaluation."""
+    """Each held-out word's nearest trained word (cosine) before and after rPRAE's
+    retrofitting, from its run's evaluation."""
     from rprae_train.synonyms import group_of
 
     rows = []
@@ -351,13 +474,18 @@ def _grounding(ctx: Context) -> str:
         if r.label != "rprae" or r.name not in ctx.results:
             continue
         for g in ctx.results[r.name]["grounding"]:
-            cells = [f"{g[k]['nearest']} ({g[k]['cosine']:.2f}){'' if group_of(g[k]['nearest']) == g['group'] else ' ✗'}" for k in ("pretrained", "retrofitted")]
+            cells = [
+                f"{g[k]['nearest']} ({g[k]['cosine']:.2f}){'' if group_of(g[k]['nearest']) == g['group'] else ' ✗'}"
+                for k in ("pretrained", "retrofitted")
+            ]
             rows.append([g["word"], g["group"], r.embeddings, str(r.fold), str(r.seed), *cells])
     right = [sum("✗" not in row[5 + k] for row in rows) for k in (0, 1)]
     return (
         "## How the held-out words were read\n\n"
-        "The nearest trained word (cosine) of each held-out word in the pre-trained space and after rPRAE's retrofit layer "
-        "(✗: another synonym group). An unseen word can only be acted right when its vector lands among its synonyms' vectors. "
+        "The nearest trained word (cosine) of each held-out word in the pre-trained space "
+        "and after rPRAE's retrofit layer "
+        "(✗: another synonym group). An unseen word can only be acted right when its "
+        "vector lands among its synonyms' vectors. "
         f"Right group: {right[0]} of {len(rows)} pre-trained, {right[1]} of {len(rows)} retrofitted.\n\n"
         + _table(["word", "group", "embeddings", "fold", "seed", "nearest pre-trained", "nearest retrofitted"], rows)
     )
@@ -368,56 +496,87 @@ def _targets(ctx: Context) -> str:
     t = paper.tables()
     lines = []
     for e in dict.fromkeys(r.embeddings for r in ctx.runs if r.label == "rprae"):
-        def mean(pick: Callable[[Result], float], label: str = "rprae", e: str = e) -> float:
+
+        def mean(pick: Pick, label: str = "rprae", e: str = e) -> float:
             return _stats(_values(ctx, label, e, pick))[0]
 
-        re = {k: mean(lambda r, k=k: r["reenact"][k]) for k in ("movement", "speed", "dtw")}  # type: ignore[misc]
+        re = {k: mean(at("reenact", k)) for k in ("movement", "speed", "dtw")}
         ok = re["movement"] >= 0.995 and re["speed"] >= 1.0 and re["dtw"] <= 3.0
         lines.append(
-            f"- `{e}`: reenactment of all 432 recordings, verb and arm right at least 99.5%, speed 100%, DTW at most 3: {_met(ok)} "
+            f"- `{e}`: reenactment of all 432 recordings, verb and arm right at least 99.5%, "
+            f"speed 100%, DTW at most 3: {_met(ok)} "
             f"({100 * re['movement']:.1f}%, {100 * re['speed']:.1f}%, {re['dtw']:.2f})."
         )
         for split, words in SPLITS:
-            dtw = mean(lambda r, sp=split: r["summary"][sp]["dtw"]["0"])  # type: ignore[misc]
-            proxy = mean(lambda r, sp=split: r["summary"][sp]["proxy"]["0"])  # type: ignore[misc]
+            dtw = mean(at("summary", split, "dtw", "0"))
+            proxy = mean(at("summary", split, "proxy", "0"))
             dtw_max = t.dtw[split]["rprae"]["0"][0]
             proxy_min = 0.99 if split == "train" else t.achievement[split]["rprae"]["none"]
             lines.append(
-                f"- `{e}`: seen words, {words}: DTW at most {dtw_max:.2f} (the paper's rPRAE) and the proxy at least {100 * proxy_min:.1f}%: "
+                f"- `{e}`: seen words, {words}: DTW at most {dtw_max:.2f} (the paper's rPRAE) "
+                f"and the proxy at least {100 * proxy_min:.1f}%: "
                 f"{_met(dtw <= dtw_max and proxy >= proxy_min)} (DTW {dtw:.2f}, proxy {100 * proxy:.1f}%)."
             )
         cells: list[tuple[str, float, float, bool]] = []  # (what, ours, bound, lower is better)
         for split, words in SPLITS:
             for n in N_UNSEEN[1:]:
-                cells.append((f"DTW {words} {n} unseen", mean(lambda r, sp=split, n=n: r["summary"][sp]["dtw"][n]), t.dtw[split]["rprae"][n][0], True))  # type: ignore[misc]
-        lines.append(_bound_line(e, "with unseen words, DTW at or below the paper's rPRAE in every cell of Table IV", cells, _number_text))
+                cells.append(
+                    (f"DTW {words} {n} unseen", mean(at("summary", split, "dtw", n)), t.dtw[split]["rprae"][n][0], True)
+                )
+        lines.append(
+            _bound_line(
+                e, "with unseen words, DTW at or below the paper's rPRAE in every cell of Table IV", cells, _number_text
+            )
+        )
         cells = [
-            (f"{words} {n} unseen", mean(lambda r, sp=split, n=n: r["summary"][sp]["speed"][n]), t.speed[split]["rprae"][n], False)  # type: ignore[misc]
+            (f"{words} {n} unseen", mean(at("summary", split, "speed", n)), t.speed[split]["rprae"][n], False)
             for split, words in SPLITS
             for n in N_UNSEEN[1:]
         ]
-        lines.append(_bound_line(e, "speed success at or above Table V's rPRAE in every cell with unseen words", cells, _percent_text))
+        lines.append(
+            _bound_line(
+                e, "speed success at or above Table V's rPRAE in every cell with unseen words", cells, _percent_text
+            )
+        )
         cells = [
-            (f"{words} {c}", mean(lambda r, sp=split, c=c: r["by_parts_of_speech"][sp][c]), t.achievement[split]["rprae"][c], False)  # type: ignore[misc]
+            (f"{words} {c}", mean(at("by_parts_of_speech", split, c)), t.achievement[split]["rprae"][c], False)
             for split, words in SPLITS
             for c in t.columns
         ]
-        lines.append(_bound_line(e, "the proxy at or above Table VI's rPRAE (the robot) in every column", cells, _percent_text))
-        e1 = mean(lambda r: r["summary"]["test"]["experiment1"])
-        lines.append(f"- `{e}`: Experiment 1 on test actions at least {100 * t.experiment1['test']:.2f}%: {_met(e1 >= t.experiment1['test'])} ({100 * e1:.1f}%).")
+        lines.append(
+            _bound_line(e, "the proxy at or above Table VI's rPRAE (the robot) in every column", cells, _percent_text)
+        )
+        e1 = mean(at("summary", "test", "experiment1"))
+        lines.append(
+            f"- `{e}`: Experiment 1 on test actions at least {100 * t.experiment1['test']:.2f}%: "
+            f"{_met(e1 >= t.experiment1['test'])} ({100 * e1:.1f}%)."
+        )
         if any(r.label == "prae" and r.embeddings == e for r in ctx.runs):
             cells = [
-                (f"{words} {c}", mean(lambda r, sp=split, c=c: r["by_parts_of_speech"][sp][c]), mean(lambda r, sp=split, c=c: r["by_parts_of_speech"][sp][c], "prae"), False)  # type: ignore[misc]
+                (
+                    f"{words} {c}",
+                    mean(at("by_parts_of_speech", split, c)),
+                    mean(at("by_parts_of_speech", split, c), "prae"),
+                    False,
+                )
                 for split, words in SPLITS
                 for c in t.columns[1:]
             ]
-            lines.append(_bound_line(e, "rPRAE's proxy at or above PRAE's in every unseen-word column of Table VI", cells, _percent_text))
+            lines.append(
+                _bound_line(
+                    e, "rPRAE's proxy at or above PRAE's in every unseen-word column of Table VI", cells, _percent_text
+                )
+            )
     return "## Targets (means over the runs; the bounds are the paper's rPRAE unless said)\n\n" + "\n".join(lines)
 
 
 def _bound_line(e: str, what: str, cells: list[tuple[str, float, float, bool]], text: Callable[[float], str]) -> str:
     """A target over many cells: met when every cell is within its bound; else the cells that are not."""
-    missed = [(name, ours, bound) for name, ours, bound, lower in cells if not (ours <= bound if lower else ours >= bound) or ours != ours]
+    missed = [
+        (name, ours, bound)
+        for name, ours, bound, lower in cells
+        if not (ours <= bound if lower else ours >= bound) or ours != ours
+    ]
     if not missed:
         return f"- `{e}`: {what}: {_met(True)} (all {len(cells)} cells)."
     listed = "; ".join(f"{name} {text(ours)} vs {text(bound)}" for name, ours, bound in missed)
@@ -441,9 +600,11 @@ def _figures(ctx: Context) -> str:
         return "## Figures\n\nNone: the plan has no rPRAE run."
     first = next(r for r in ctx.runs if r.label == "rprae")
     names = {
-        "cosine": "Cosine similarity of the 41 tokens' embeddings, pre-trained and retrofitted, ordered by synonym group (the paper's Figs. 5 and 6)",
+        "cosine": "Cosine similarity of the 41 tokens' embeddings, pre-trained and retrofitted, "
+        "ordered by synonym group (the paper's Figs. 5 and 6)",
         "pca": "PCA of the retrofitted embeddings, PC1-PC2 and PC2-PC3 (Fig. 4); crosses are the fold's unseen words",
-        "trajectories": "Generated (solid) against recorded (dashed) joints for a test action described with unseen words only (Fig. 7)",
+        "trajectories": "Generated (solid) against recorded (dashed) joints for a test action described "
+        "with unseen words only (Fig. 7)",
     }
     items = [f"{names[k]}:\n\n![{k}]({p.relative_to(ctx.settings.out)})" for k, p in ctx.figures.items()]
     return f"## Figures (fold {first.fold}, {first.embeddings})\n\n" + "\n\n".join(items)
@@ -453,5 +614,10 @@ def _runs(ctx: Context) -> str:
     rows = []
     for r in ctx.runs:
         res = ctx.results.get(r.name)
-        rows.append([r.name, str(res["run"]["iteration"]) if res else "–", f"{res['train_seconds'] / 60:.1f}" if res else "–"])
-    return "## Runs\n\nEach run's folder under `runs/` holds its checkpoint, its log.jsonl and its evaluation.json.\n\n" + _table(["run", "iterations", "training min"], rows)
+        rows.append(
+            [r.name, str(res["run"]["iteration"]) if res else "–", f"{res['train_seconds'] / 60:.1f}" if res else "–"]
+        )
+    return (
+        "## Runs\n\nEach run's folder under `runs/` holds its checkpoint, its log.jsonl and its evaluation.json.\n\n"
+        + _table(["run", "iterations", "training min"], rows)
+    )

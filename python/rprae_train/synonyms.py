@@ -8,6 +8,22 @@ description decoder's softmax.
 
 from __future__ import annotations
 
+from rprae_rt.nao import BOS_EOS, COLORS, SPEEDS, VERBS
+
+__all__ = [
+    "BOS_EOS",
+    "COLORS",
+    "GROUPS",
+    "N_SETS",
+    "PARTS_OF_SPEECH",
+    "SPEEDS",
+    "TOKENS",
+    "VERBS",
+    "WORDS",
+    "group_of",
+    "word_set",
+]
+
 GROUPS: dict[str, tuple[str, ...]] = {
     "push": ("push", "shove", "thrust", "jostle", "hustle"),
     "pull": ("pull", "drag", "tug", "yank", "lug"),
@@ -18,11 +34,7 @@ GROUPS: dict[str, tuple[str, ...]] = {
     "slowly": ("slowly", "leisurely", "gradually", "tardily", "steadily"),
     "fast": ("fast", "speedily", "swiftly", "rapidly", "quickly"),
 }
-VERBS = ("push", "pull", "slide")
-COLORS = ("red", "green", "yellow")
-SPEEDS = ("slowly", "fast")
-PARTS_OF_SPEECH = {"verb": VERBS, "adjective": COLORS, "adverb": SPEEDS}
-BOS_EOS = "<BOS/EOS>"
+PARTS_OF_SPEECH = {"verb": VERBS, "adjective": COLORS, "adverb": SPEEDS}  # in a command's order
 N_SETS = 5
 
 WORDS: tuple[str, ...] = tuple(w for g in GROUPS.values() for w in g)

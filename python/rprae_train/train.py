@@ -21,15 +21,16 @@ import numpy as np
 import torch
 from torch.profiler import record_function
 
+from rprae_rt import _arrays, nao
+from rprae_rt._files import write_text
+from rprae_rt.nao import Recording
 from rprae_train import checkpoint, losses
 from rprae_train.config import ModelConfig, Preset, TrainConfig
-from rprae_train.data import Sequence
 from rprae_train.embeddings import Embeddings
 from rprae_train.folds import Actions, Fold
 from rprae_train.model import RPRAE
 from rprae_train.noise import RetrofitNoise
 from rprae_train.synonyms import TOKENS
-
 
 
 def updates(i: int, cfg: TrainConfig, has_retrofit: bool) -> tuple[bool, bool]:
@@ -45,15 +46,12 @@ def updates(i: int, cfg: TrainConfig, has_retrofit: bool) -> tuple[bool, bool]:
 class PairData:
     """One fold's training pairs as tensors; `batch(idx)` gathers a Batch."""
 
-    def __init__(self, sequences: list[Sequence], fold: Fold, actions: Actions = "train") -> None:
+    def __init__(self, sequences: list[Recording], fold: Fold, actions: Actions = "train") -> None:
         pairs = fold.training_pairs(sequences, actions)
         if not pairs:
             raise ValueError(f"fold {fold.k} has no training pairs: are there training actions in the data?")
-        steps = max(len(s.joints) for s in sequences)
-        self.joints = torch.zeros(len(sequences), steps, sequences[0].joints.shape[1])
-        for k, s in enumerate(sequences):
-            self.joints[k, : len(s.joints)] = torch.from_numpy(s.joints)
-        self.lengths = torch.tensor([len(s.joints) for s in sequences])
+        joints, lengths = _arrays.pad([s.joints for s in sequences])
+        self.joints, self.lengths = torch.from_numpy(joints), torch.from_numpy(lengths)
         self.image = torch.from_numpy(np.stack([s.image for s in sequences]))
         self.pattern = torch.tensor([s.pattern for s in sequences])
         self.pair_seq = torch.tensor([i for i, _ in pairs])
@@ -65,7 +63,9 @@ class PairData:
     def batch(self, idx: np.ndarray) -> losses.Batch:
         seq = self.pair_seq[idx]
         steps = int(self.lengths[seq].max())
-        return losses.Batch(self.joints[seq, :steps], self.lengths[seq], self.image[seq], self.pair_words[idx], self.pattern[seq])
+        return losses.Batch(
+            self.joints[seq, :steps], self.lengths[seq], self.image[seq], self.pair_words[idx], self.pattern[seq]
+        )
 
 
 @dataclass
@@ -81,7 +81,7 @@ class Run:
 
 
 class Trainer:
-    def __init__(self, run: Run, sequences: list[Sequence]) -> None:
+    def __init__(self, run: Run, sequences: list[Recording]) -> None:
         self.run = run
         self.cfg = run.preset.train
         torch.set_num_threads(self.cfg.threads)
@@ -90,13 +90,20 @@ class Trainer:
         torch.utils.deterministic.fill_uninitialized_memory = False  # type: ignore[attr-defined]
         torch.manual_seed(run.seed)
         self.data = PairData(sequences, Fold(run.fold), run.actions)
+        self.scenes, self.initial_posture = nao.scenes(sequences), nao.initial_posture(sequences)  # for export
         vectors = torch.from_numpy(run.embeddings.table(TOKENS))
         self.model = RPRAE(run.preset.model, vectors)
         self.opt_ae = torch.optim.Adam(self.model.autoencoder_parameters(), lr=self.cfg.lr)
-        self.opt_rf = torch.optim.Adam(self.model.retrofit.parameters(), lr=self.cfg.lr) if self.model.retrofit else None
+        self.opt_rf = (
+            torch.optim.Adam(self.model.retrofit.parameters(), lr=self.cfg.lr) if self.model.retrofit else None
+        )
         self.rng = np.random.default_rng(run.seed)
         use_noise = self.cfg.retrofit_noise > 0 and self.model.retrofit is not None
-        self.noise = RetrofitNoise.fit(vectors, Fold(run.fold), self.cfg.retrofit_noise, self.cfg.retrofit_noise_on) if use_noise else None
+        self.noise = (
+            RetrofitNoise.fit(vectors, Fold(run.fold), self.cfg.retrofit_noise, self.cfg.retrofit_noise_on)
+            if use_noise
+            else None
+        )
         self.iteration = 0
 
     def sample(self) -> np.ndarray:
@@ -115,7 +122,14 @@ class Trainer:
         self.model.train()
         with record_function("batch"):
             batch = self.data.batch(self.sample())
-        out = losses.compute(self.model, batch, action=ae, noise=self.noise_sample(), weights=self.cfg.loss_weights, detach_stop=self.cfg.detach_stop)
+        out = losses.compute(
+            self.model,
+            batch,
+            action=ae,
+            noise=self.noise_sample(),
+            weights=self.cfg.loss_weights,
+            detach_stop=self.cfg.detach_stop,
+        )
         self.opt_ae.zero_grad(set_to_none=True)
         if self.opt_rf is not None:
             self.opt_rf.zero_grad(set_to_none=True)
@@ -125,36 +139,53 @@ class Trainer:
             for updated, opt in ((ae, self.opt_ae), (rf, self.opt_rf)):
                 if updated and opt is not None:
                     if self.cfg.grad_clip > 0:
-                        torch.nn.utils.clip_grad_norm_([p for g in opt.param_groups for p in g["params"]], self.cfg.grad_clip)
+                        torch.nn.utils.clip_grad_norm_(
+                            [p for g in opt.param_groups for p in g["params"]], self.cfg.grad_clip
+                        )
                     opt.step()
         self.iteration += 1
         return {k: float(v.detach()) for k, v in out.items()}
 
+    def meta(self) -> checkpoint.Meta:
+        return checkpoint.Meta(
+            model=self.run.model,
+            preset=self.run.preset.name,
+            fold=self.run.fold,
+            actions=self.run.actions,
+            seed=self.run.seed,
+            model_config=self.run.preset.model.to_dict(),
+            train_config=self.cfg.to_dict(),
+            embeddings=self.run.embeddings.record().to_dict(),
+            iteration=self.iteration,
+            finished=self.iteration >= self.cfg.iterations,
+            scenes=self.scenes,
+            initial_posture=self.initial_posture,
+        )
+
     def state(self) -> dict[str, Any]:
         return {
-            "model": self.run.model,
-            "preset": self.run.preset.name,
-            "fold": self.run.fold,
-            "actions": self.run.actions,
-            "seed": self.run.seed,
-            "model_config": self.run.preset.model.to_dict(),
-            "train_config": self.cfg.to_dict(),
-            "vocabulary": list(TOKENS),
-            "embeddings": self.run.embeddings.record().to_dict(),
+            **self.meta().to_dict(),
             "model_state": self.model.state_dict(),
-            "optimizers": {"autoencoders": self.opt_ae.state_dict(), "retrofit": self.opt_rf.state_dict() if self.opt_rf else None},
+            "optimizers": {
+                "autoencoders": self.opt_ae.state_dict(),
+                "retrofit": self.opt_rf.state_dict() if self.opt_rf else None,
+            },
             "sampler": _plain(self.rng.bit_generator.state),
-            "iteration": self.iteration,
-            "finished": self.iteration >= self.cfg.iterations,
         }
 
     def restore(self, state: dict[str, Any]) -> None:
         mine = self.state()
         # Read through the dataclasses, so that a checkpoint written before a config field existed gets its default.
-        state = {**state, "model_config": ModelConfig.from_dict(state["model_config"]).to_dict(), "train_config": TrainConfig.from_dict(state["train_config"]).to_dict()}
-        for key in ("model", "preset", "fold", "actions", "seed", "model_config", "train_config", "embeddings"):
+        state = {
+            **state,
+            "model_config": ModelConfig.from_dict(state["model_config"]).to_dict(),
+            "train_config": TrainConfig.from_dict(state["train_config"]).to_dict(),
+        }
+        for key in checkpoint.Meta.RESUME:
             if state[key] != mine[key]:
-                raise ValueError(f"cannot resume: the checkpoint's {key} is {state[key]!r}, this run's is {mine[key]!r}")
+                raise ValueError(
+                    f"cannot resume: the checkpoint's {key} is {state[key]!r}, this run's is {mine[key]!r}"
+                )
         self.model.load_state_dict(state["model_state"])
         self.opt_ae.load_state_dict(state["optimizers"]["autoencoders"])
         if self.opt_rf is not None:
@@ -169,7 +200,7 @@ def _plain(state: Mapping[str, Any]) -> dict[str, Any]:
     return plain
 
 
-def train(run: Run, sequences: list[Sequence], out: Path, *, resume: bool = False, progress: bool = True) -> Path:
+def train(run: Run, sequences: list[Recording], out: Path, *, resume: bool = False, progress: bool = True) -> Path:
     """Train to the preset's iteration count; returns the checkpoint path (out/checkpoint.pt).
 
     out/log.jsonl gets one line per iteration (retrofit-only iterations have no
@@ -190,14 +221,26 @@ def train(run: Run, sequences: list[Sequence], out: Path, *, resume: bool = Fals
         log.unlink()
     out.mkdir(parents=True, exist_ok=True)
     total = trainer.cfg.iterations
-    bar = tqdm(total=total, initial=trainer.iteration, desc=f"{run.model} fold {run.fold}", disable=not progress, dynamic_ncols=True)
+    bar = tqdm(
+        total=total,
+        initial=trainer.iteration,
+        desc=f"{run.model} fold {run.fold}",
+        disable=not progress,
+        dynamic_ncols=True,
+    )
     with open(log, "a") as f:
         while trainer.iteration < total:
             start = time.perf_counter()
             values = trainer.step()
-            f.write(json.dumps({"iteration": trainer.iteration, **values, "seconds": time.perf_counter() - start}) + "\n")
+            f.write(
+                json.dumps({"iteration": trainer.iteration, **values, "seconds": time.perf_counter() - start}) + "\n"
+            )
             bar.update(1)
-            bar.set_postfix(dsc=f"{values['description']:.3f}", act=f"{values.get('action', float('nan')):.4f}", bind=f"{values['binding']:.3f}")
+            bar.set_postfix(
+                dsc=f"{values['description']:.3f}",
+                act=f"{values.get('action', float('nan')):.4f}",
+                bind=f"{values['binding']:.3f}",
+            )
             if trainer.iteration % trainer.cfg.checkpoint_every == 0 or trainer.iteration == total:
                 f.flush()
                 os.fsync(f.fileno())
@@ -210,6 +253,4 @@ def _cut_log(log: Path, iteration: int) -> None:
     if not log.exists():
         return
     keep = [line for line in log.read_text().splitlines() if line and json.loads(line)["iteration"] <= iteration]
-    tmp = log.with_name(log.name + ".tmp")
-    tmp.write_text("".join(line + "\n" for line in keep))
-    os.replace(tmp, log)
+    write_text(log, "".join(line + "\n" for line in keep))

@@ -1,0 +1,93 @@
+"""A reproduction's plan and its folder layout: which runs, and where each run's files are.
+
+A run is one training of one model (rPRAE, PRAE, or rPRAE with the joint
+schedule: the ablation) with one embeddings on one fold for one seed. Its
+folder ``OUT/runs/<name>/`` holds what `rprae train` writes (checkpoint.pt,
+log.jsonl) and evaluation.json once evaluated. Imported by reproduce, report
+and figures; imports none of them.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from rprae_train.config import Model, Schedule
+
+EMBEDDINGS = ("glove-6b-50d", "minilm-l6-v2-pca50")
+FOLDS = (1, 2, 3, 4, 5)
+CHECKPOINT, LOG, EVALUATION = "checkpoint.pt", "log.jsonl", "evaluation.json"
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    model: Model
+    schedule: Schedule
+    embeddings: str
+    fold: int
+    seed: int = 0
+
+    @property
+    def label(self) -> str:
+        """rprae, prae or rprae-joint (the ablation)."""
+        return self.model if self.schedule == "alternate" else f"{self.model}-{self.schedule}"
+
+    @property
+    def name(self) -> str:
+        return f"{self.label}-{self.embeddings}-fold{self.fold}-seed{self.seed}"
+
+
+@dataclass(frozen=True)
+class Settings:
+    data: Path
+    out: Path
+    preset: str = "cpu"
+    report: str = "report.md"  # the report's file name in `out`
+
+    def folder(self, spec: RunSpec) -> Path:
+        return self.out / "runs" / spec.name
+
+    @property
+    def figures(self) -> Path:
+        return self.out / "figures"
+
+
+def plan(
+    embeddings: Sequence[str] = EMBEDDINGS,
+    folds: Sequence[int] = FOLDS,
+    ablation: str | None = EMBEDDINGS[0],
+    seeds: Sequence[int] = (0,),
+) -> list[RunSpec]:
+    """For every seed: rPRAE and PRAE for every embeddings and fold, and the joint-schedule
+    ablation with `ablation`'s embeddings."""
+    runs = []
+    for seed in seeds:
+        runs += [RunSpec(m, "alternate", e, k, seed) for k in folds for e in embeddings for m in ("rprae", "prae")]
+        if ablation is not None:
+            runs += [RunSpec("rprae", "joint", ablation, k, seed) for k in folds]
+    return runs
+
+
+def iterations(log: Path) -> int:
+    """The last iteration a log.jsonl records (0 when there is none yet)."""
+    try:
+        with open(log, "rb") as f:
+            f.seek(max(0, os.path.getsize(log) - 512))
+            lines = f.read().splitlines()
+    except FileNotFoundError:
+        return 0
+    for line in reversed(lines):
+        try:
+            return int(json.loads(line)["iteration"])
+        except (ValueError, KeyError):
+            continue  # a line cut by the seek or by a kill
+    return 0
+
+
+def train_seconds(log: Path) -> float:
+    """The training time a log.jsonl records, summed over its iterations."""
+    with open(log) as f:
+        return float(sum(json.loads(line)["seconds"] for line in f if line.strip()))

@@ -1,0 +1,92 @@
+"""What an evaluation produces, as one typed definition: the contract between evaluate, reproduce and report.
+
+Cells by number of unseen words are keyed "0".."3" (strings, as JSON keeps
+them); a cell without cases is NaN. `check` validates a parsed
+evaluation.json before a report reads it.
+"""
+
+from __future__ import annotations
+
+from typing import Any, TypedDict, cast
+
+N_UNSEEN = ("0", "1", "2", "3")
+SPLITS = ("train", "test")
+
+ByUnseen = dict[str, float]  # "0".."3" -> value
+
+
+class Reenact(TypedDict):
+    movement: float  # the DTW-nearest recording has the recording's verb and arm
+    speed: float
+    dtw: float  # to the recording
+    still: float
+
+
+class SplitSummary(TypedDict):
+    experiment1: float
+    dtw: ByUnseen
+    speed: ByUnseen
+    proxy: ByUnseen
+    still: ByUnseen
+    reenact: Reenact
+
+
+class WordScores(TypedDict):
+    cases: float
+    speed: float
+    proxy: float
+
+
+class Nearest(TypedDict):
+    nearest: str
+    cosine: float
+
+
+class Grounding(TypedDict):
+    word: str
+    group: str
+    pretrained: Nearest
+    retrofitted: Nearest
+
+
+class Evaluation(TypedDict):
+    """`evaluate.report` of any agent on one fold."""
+
+    summary: dict[str, SplitSummary]  # per action split
+    reenact: Reenact  # every recording
+    by_parts_of_speech: dict[str, dict[str, float]]  # per split: Table VI's columns
+    test_by_unseen_word: dict[str, WordScores]
+
+
+class CheckpointEvaluation(Evaluation):
+    """`evaluate.checkpoint_report`: with the checkpoint's run record and the held-out words' grounding."""
+
+    run: dict[str, Any]  # checkpoint.Meta.run_record()
+    grounding: list[Grounding]
+
+
+class RunResult(CheckpointEvaluation):
+    """A reproduction run's evaluation.json."""
+
+    name: str
+    label: str
+    train_seconds: float
+
+
+def check(d: Any, source: str) -> RunResult:
+    """`d` (a parsed evaluation.json) with every field a report reads; ValueError names `source` and the field."""
+    expected = {**RunResult.__annotations__}
+    if not isinstance(d, dict):
+        raise ValueError(f"{source}: not an evaluation (a JSON object), got {type(d).__name__}")
+    missing = [k for k in expected if k not in d]
+    if missing:
+        raise ValueError(
+            f"{source}: evaluation lacks {', '.join(missing)} (written by an older rprae? delete it to evaluate again)"
+        )
+    for split in SPLITS:
+        row = d["summary"].get(split) if isinstance(d["summary"], dict) else None
+        if not isinstance(row, dict) or any(
+            set(row.get(k, {})) != set(N_UNSEEN) for k in ("dtw", "speed", "proxy", "still")
+        ):
+            raise ValueError(f"{source}: summary[{split!r}] must hold dtw, speed, proxy and still for 0-3 unseen words")
+    return cast(RunResult, d)

@@ -1,0 +1,33 @@
+"""rprae_train.plan: the runs of a reproduction and where their files are."""
+
+from __future__ import annotations
+
+import json
+
+from rprae_train import plan
+from rprae_train.plan import RunSpec
+
+
+def test_plan_is_rprae_and_prae_per_embeddings_and_fold_plus_the_ablation():
+    runs = plan.plan(["a", "b"], [1, 2], ablation="a")
+    assert len(runs) == 2 * 2 * 2 + 2
+    assert RunSpec("rprae", "joint", "a", 2) in runs and RunSpec("prae", "alternate", "b", 1) in runs
+    assert len({r.name for r in runs}) == len(runs)
+    assert plan.plan(["a"], [3], ablation=None) == [
+        RunSpec("rprae", "alternate", "a", 3),
+        RunSpec("prae", "alternate", "a", 3),
+    ]
+
+
+def test_seeds_repeat_the_plan_in_runs_of_their_own():
+    runs = plan.plan(["a"], [1, 2], ablation="a", seeds=(0, 7))
+    assert len(runs) == 2 * len(plan.plan(["a"], [1, 2], ablation="a"))
+    assert {r.seed for r in runs} == {0, 7} and len({r.name for r in runs}) == len(runs)
+    assert RunSpec("prae", "alternate", "a", 2, 7).name == "prae-a-fold2-seed7"
+
+
+def test_iterations_reads_the_last_whole_line_of_a_log(tmp_path):
+    log = tmp_path / "log.jsonl"
+    assert plan.iterations(log) == 0
+    log.write_text("".join(json.dumps({"iteration": i, "seconds": 0.1}) + "\n" for i in range(1, 200)) + '{"itera')
+    assert plan.iterations(log) == 199
