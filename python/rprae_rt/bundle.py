@@ -37,7 +37,7 @@ EMBEDDINGS = "embeddings.npy"
 class Bundle:
     path: Path
     manifest: Manifest
-    embeddings: np.ndarray  # (len(words), E) float32, finite
+    embeddings: np.ndarray  # (len(words), E) float16 or float32, finite
 
     def file(self, name: str) -> Path:
         return self.path / name
@@ -104,7 +104,7 @@ def _embeddings(path: Path, m: Manifest) -> np.ndarray:
         raise ValueError(
             f"{path}: must be a float table of shape {want} (words x bos_eos), got {table.dtype} {table.shape}"
         )
-    vectors = _arrays.float32(table)
+    vectors = table if table.dtype in (np.float16, np.float32) else _arrays.float32(table)  # kept compact
     bad = np.flatnonzero(~np.isfinite(vectors).all(axis=1))
     if len(bad):
         raise ValueError(f"{path}: the vector of {m.words[bad[0]]!r} (row {bad[0]}) is not finite")
