@@ -13,7 +13,7 @@ import onnxruntime as ort
 import pytest
 import torch
 
-from rprae_rt import nao
+from rprae_rt import _arrays, nao
 from rprae_train import checkpoint
 from rprae_train.model import BOS_EOS_ID
 from rprae_train.synonyms import GROUPS, TOKENS
@@ -30,10 +30,8 @@ def test_parity_with_pytorch_on_all_nao_sequences(tiny_bundle, nao_data):
     ckpt, bundle = tiny_bundle
     model, _ = checkpoint.load_model(ckpt)
     seqs = nao.load(nao_data)
-    lengths = torch.tensor([len(s.joints) for s in seqs])
-    joints = torch.zeros(len(seqs), int(lengths.max()), 10)
-    for k, s in enumerate(seqs):
-        joints[k, : len(s.joints)] = torch.from_numpy(s.joints)
+    padded, lengths_np = _arrays.pad([s.joints for s in seqs])
+    joints, lengths = torch.from_numpy(padded), torch.from_numpy(lengths_np)
     images = torch.from_numpy(np.stack([s.image for s in seqs]))
     with torch.no_grad():
         z_act = model.action.encode(joints, images, lengths)
