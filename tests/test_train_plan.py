@@ -31,3 +31,8 @@ def test_iterations_reads_the_last_whole_line_of_a_log(tmp_path):
     assert plan.iterations(log) == 0
     log.write_text("".join(json.dumps({"iteration": i, "seconds": 0.1}) + "\n" for i in range(1, 200)) + '{"itera')
     assert plan.iterations(log) == 199
+
+
+def test_each_report_of_a_folder_has_its_own_figures(tmp_path):
+    assert plan.Settings(tmp_path, tmp_path / "out").figures == tmp_path / "out" / "figures"
+    assert plan.Settings(tmp_path, tmp_path / "out", report="seeds.md").figures == tmp_path / "out" / "figures-seeds"

@@ -52,7 +52,9 @@ class Settings:
 
     @property
     def figures(self) -> Path:
-        return self.out / "figures"
+        """The report's figures: figures/ for report.md, figures-NAME/ for NAME.md (reports of one folder differ)."""
+        stem = Path(self.report).stem
+        return self.out / ("figures" if stem == "report" else f"figures-{stem}")
 
 
 def plan(

@@ -279,12 +279,29 @@ def _protocol(ctx: Context) -> str:
             "trained on the sequence mask; the binding loss is averaged over the batch, and "
             "pairs that share the action pattern and the description's groups are not treated "
             "as unpaired; the embeddings are GloVe 6B 50d or word vectors of a sentence encoder, "
-            "not the paper's word2vec 300d (GoogleNews), which cannot be obtained here; the "
-            "end-of-action head reads the decoder's state detached, so that its loss trains "
-            f"only the head (`TrainConfig.detach_stop`; the paper does not say); the `{ctx.settings.preset}` "
-            f"preset{size};{_noise(ctx)} {_over(ctx)}.",
+            "not the paper's word2vec 300d (GoogleNews), which cannot be obtained here;"
+            f"{_stop_and_clip(ctx)} the `{ctx.settings.preset}` preset{size};{_noise(ctx)} {_over(ctx)}.",
         ]
     )
+
+
+def _stop_and_clip(ctx: Context) -> str:
+    from rprae_train import config
+
+    t = config.PRESETS[ctx.settings.preset].train
+    parts = []
+    if t.detach_stop:
+        parts.append(
+            " the end-of-action head reads the decoder's state detached and the latent, so that its loss "
+            "trains the head and, through the latent, the action encoder, not the decoder's recurrence "
+            "(`TrainConfig.detach_stop`; the paper does not say);"
+        )
+    if t.grad_clip > 0:
+        parts.append(
+            f" the global gradient norm of the part an iteration updates is clipped to {t.grad_clip:g} "
+            "(`TrainConfig.grad_clip`);"
+        )
+    return "".join(parts)
 
 
 def _noise(ctx: Context) -> str:
@@ -603,8 +620,8 @@ def _figures(ctx: Context) -> str:
         "cosine": "Cosine similarity of the 41 tokens' embeddings, pre-trained and retrofitted, "
         "ordered by synonym group (the paper's Figs. 5 and 6)",
         "pca": "PCA of the retrofitted embeddings, PC1-PC2 and PC2-PC3 (Fig. 4); crosses are the fold's unseen words",
-        "trajectories": "Generated (solid) against recorded (dashed) joints for a test action described "
-        "with unseen words only (Fig. 7)",
+        "trajectories": "Generated (solid) against recorded (dashed) joints, rPRAE and PRAE, for a training action "
+        "described with seen words and a test action described with unseen words only (Fig. 7)",
     }
     items = [f"{names[k]}:\n\n![{k}]({p.relative_to(ctx.settings.out)})" for k, p in ctx.figures.items()]
     return f"## Figures (fold {first.fold}, {first.embeddings})\n\n" + "\n\n".join(items)
