@@ -120,6 +120,7 @@ def trajectories(settings: Settings, rprae: RunSpec, prae: RunSpec, path: Path) 
             ax.set_xlabel("step")
         row[0].set_ylabel("joint angle (normalized)")
     fig.suptitle(f"fold {rprae.fold}: solid generated, dashed recorded (session {train_seq.session})")
+    fig.tight_layout(rect=(0, 0, 1, 0.97))  # the two-line titles clear the upper row's axis labels
     return _save(fig, path)
 
 
