@@ -27,13 +27,12 @@ SECTIONS = (
 )
 
 
-@pytest.fixture(scope="module")
-def reproduction(nao_data, tmp_path_factory) -> Path:
-    out = tmp_path_factory.mktemp("reproduction")
-    args = [
+def tiny_reproduction(data: Path, out: Path, jobs: int) -> list[str]:
+    """`rprae reproduce` arguments: the tiny preset on fold 4 with GloVe (rPRAE, PRAE and the ablation)."""
+    return [
         "reproduce",
         "--data",
-        str(nao_data),
+        str(data),
         "--out",
         str(out),
         "--preset",
@@ -43,9 +42,15 @@ def reproduction(nao_data, tmp_path_factory) -> Path:
         "--embeddings",
         "glove-6b-50d",
         "--jobs",
-        "2",
+        str(jobs),
         "--quiet",
     ]
+
+
+@pytest.fixture(scope="module")
+def reproduction(nao_data, tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("reproduction")
+    args = tiny_reproduction(nao_data, out, jobs=2)
     assert cli.main(args) == 0
     return out
 
@@ -134,22 +139,7 @@ def test_an_interrupted_reproduction_resumes_without_retraining(reproduction, na
     log_before = (run / "log.jsonl").read_text()
     (run / "evaluation.json").unlink()  # as if killed after training, before its evaluation
     (reproduction / "report.md").unlink()
-    args = [
-        "reproduce",
-        "--data",
-        str(nao_data),
-        "--out",
-        str(reproduction),
-        "--preset",
-        "tiny",
-        "--folds",
-        "4",
-        "--embeddings",
-        "glove-6b-50d",
-        "--jobs",
-        "1",
-        "--quiet",
-    ]
+    args = tiny_reproduction(nao_data, reproduction, jobs=1)
     assert cli.main(args) == 0
     assert (run / "log.jsonl").read_text() == log_before
     assert (run / "evaluation.json").is_file() and (reproduction / "report.md").is_file()

@@ -10,7 +10,7 @@ for resuming, the optimizers and the batch sampler's state.
 from __future__ import annotations
 
 import os
-from dataclasses import asdict, dataclass, fields
+from dataclasses import MISSING, asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
 
@@ -38,9 +38,8 @@ class Meta:
     embeddings: dict[str, Any]  # embeddings.Record.to_dict()
     iteration: int
     finished: bool
-    scenes: dict[str, list[float]] | None = (
-        None  # "left,right" -> mean initial image (rprae_rt.nao.scenes); None before they were stored
-    )
+    # "left,right" -> mean initial image (rprae_rt.nao.scenes); None before checkpoints stored them
+    scenes: dict[str, list[float]] | None = None
     initial_posture: list[float] | None = None  # (10,) mean initial joints
 
     RESUME = (
@@ -53,23 +52,10 @@ class Meta:
         "train_config",
         "embeddings",
     )  # must match to resume
+    RECORD = (*RESUME, "iteration")  # what an evaluation and a bundle's manifest record of the training
 
     def run_record(self) -> dict[str, Any]:
-        """The training as an evaluation and a bundle's manifest record it."""
-        return {
-            k: getattr(self, k)
-            for k in (
-                "model",
-                "preset",
-                "fold",
-                "actions",
-                "seed",
-                "model_config",
-                "train_config",
-                "embeddings",
-                "iteration",
-            )
-        }
+        return {k: getattr(self, k) for k in self.RECORD}
 
     def to_dict(self) -> dict[str, Any]:
         return {**asdict(self), "vocabulary": list(TOKENS)}
@@ -77,7 +63,7 @@ class Meta:
     @classmethod
     def from_state(cls, state: dict[str, Any], source: str) -> Meta:
         names = [f.name for f in fields(cls)]
-        missing = [n for n in names[:10] if n not in state]
+        missing = [f.name for f in fields(cls) if f.default is MISSING and f.name not in state]
         if missing:
             raise ValueError(f"{source}: the checkpoint lacks {', '.join(missing)}")
         return cls(**{n: state[n] for n in names if n in state})

@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from rprae_rt._files import atomic
+from rprae_rt.nao import Recording
 from rprae_train.plan import CHECKPOINT, RunSpec, Settings
 from rprae_train.synonyms import GROUPS, TOKENS, group_of, word_set
 
@@ -25,7 +26,7 @@ _GROUP_COLORS = dict(
 )
 
 
-def draw(settings: Settings, runs: Sequence[RunSpec]) -> dict[str, Path]:
+def draw(settings: Settings, runs: Sequence[RunSpec], recordings: list[Recording]) -> dict[str, Path]:
     """Figures for the first fold of the plan with its first embeddings; {} when that fold has no rPRAE run."""
     import matplotlib
 
@@ -49,7 +50,7 @@ def draw(settings: Settings, runs: Sequence[RunSpec]) -> dict[str, Path]:
         "pca": pca(retrofitted, unseen, folder / "pca.png"),
     }
     if prae is not None:
-        paths["trajectories"] = trajectories(settings, first, prae, folder / "trajectories.png")
+        paths["trajectories"] = trajectories(settings, first, prae, recordings, folder / "trajectories.png")
     return paths
 
 
@@ -87,16 +88,14 @@ def pca(retrofitted: np.ndarray, unseen: frozenset[str], path: Path) -> Path:
     return _save(fig, path)
 
 
-def trajectories(settings: Settings, rprae: RunSpec, prae: RunSpec, path: Path) -> Path:
+def trajectories(settings: Settings, rprae: RunSpec, prae: RunSpec, sequences: list[Recording], path: Path) -> Path:
     """Generated against recorded joints, rPRAE beside PRAE: the fold's first training action described
     with seen words, and its first test action described with unseen words only."""
     import matplotlib.pyplot as plt
 
-    from rprae_rt import nao
     from rprae_train.agent import ModelAgent
     from rprae_train.folds import Fold
 
-    sequences = nao.load(settings.data)
     fold = Fold(rprae.fold)
     train_seq = next(s for s in sequences if s.split == "train")
     test_seq = next(s for s in sequences if s.split == "test")

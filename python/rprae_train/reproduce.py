@@ -100,8 +100,9 @@ def reproduce(settings: Settings, runs: list[RunSpec], jobs: int, *, progress: b
 
     start = time.perf_counter()
     done = run_all(runs, settings, jobs, progress=progress)
-    figure_paths = figures.draw(settings, runs)
-    distances = metrics.recording_distances(nao.load(settings.data))
+    recordings = nao.load(settings.data)
+    figure_paths = figures.draw(settings, runs, recordings)
+    distances = metrics.recording_distances(recordings)
     context = report.Context(settings, runs, done, figure_paths, jobs, time.perf_counter() - start, distances)
     path = settings.out / settings.report
     write_text(path, report.render(context))
