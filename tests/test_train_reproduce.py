@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import pytest
@@ -143,6 +144,38 @@ def test_an_interrupted_reproduction_resumes_without_retraining(reproduction, na
     assert cli.main(args) == 0
     assert (run / "log.jsonl").read_text() == log_before
     assert (run / "evaluation.json").is_file() and (reproduction / "report.md").is_file()
+
+
+def test_a_folder_of_evaluations_alone_continues_the_reproduction(reproduction, nao_data, tmp_path):
+    """As the repository keeps docs/reproduction/: each run's evaluation.json and the figures, no checkpoints."""
+    kept = tmp_path / "kept"
+    for evaluation in (reproduction / "runs").glob("*/evaluation.json"):
+        (kept / "runs" / evaluation.parent.name).mkdir(parents=True)
+        shutil.copy(evaluation, kept / "runs" / evaluation.parent.name)
+    shutil.copytree(reproduction / "figures", kept / "figures")
+    assert cli.main(tiny_reproduction(nao_data, kept, jobs=1)) == 0
+    assert not list(kept.glob("runs/*/*.pt")) and not list(kept.glob("runs/*/log.jsonl"))  # nothing trained again
+
+    def tables(report: Path) -> str:
+        return report.read_text().split("## Targets", 1)[1].split("## Runs", 1)[0]
+
+    assert tables(kept / "report.md") == tables(reproduction / "report.md")
+    assert "](figures/trajectories.png)" in tables(kept / "report.md")
+
+
+def test_an_evaluation_trained_under_another_recipe_is_refused(reproduction, nao_data, tmp_path):
+    from rprae_train import reproduce
+
+    spec = plan.RunSpec("prae", "alternate", "glove-6b-50d", 4)
+    evaluation = json.loads((reproduction / "runs" / spec.name / "evaluation.json").read_text())
+    evaluation["run"]["train_config"]["iterations"] = 10
+    folder = tmp_path / "runs" / spec.name
+    folder.mkdir(parents=True)
+    (folder / "evaluation.json").write_text(json.dumps(evaluation))
+    with pytest.raises(
+        ValueError, match=r"trained under another recipe \(train_config.iterations 10, this plan's 20\)"
+    ):
+        reproduce.execute(spec, plan.Settings(nao_data, tmp_path, "tiny"))
 
 
 def test_bad_arguments_are_named(nao_data, tmp_path, capsys):

@@ -26,8 +26,14 @@ _GROUP_COLORS = dict(
 )
 
 
+FILES = {"cosine": "cosine.png", "pca": "pca.png", "trajectories": "trajectories.png"}
+
+
 def draw(settings: Settings, runs: Sequence[RunSpec], recordings: list[Recording]) -> dict[str, Path]:
-    """Figures for the first fold of the plan with its first embeddings; {} when that fold has no rPRAE run."""
+    """Figures for the first fold of the plan with its first embeddings; {} when that fold has no rPRAE run.
+
+    A figure whose checkpoints are not here (a folder that keeps only the runs' evaluations) is the one
+    already drawn in the figures folder, if any: run names are unique per recipe (reproduce.same_recipe)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -39,18 +45,23 @@ def draw(settings: Settings, runs: Sequence[RunSpec], recordings: list[Recording
     prae = next(
         (r for r in runs if r.label == "prae" and (r.fold, r.embeddings) == (first.fold, first.embeddings)), None
     )
-    model, _ = checkpoint.load_model(settings.folder(first) / CHECKPOINT)
     folder = settings.figures
+    kept = {k: folder / f for k, f in FILES.items() if (folder / f).is_file()}
+    if not (settings.folder(first) / CHECKPOINT).is_file():
+        return kept
+    model, _ = checkpoint.load_model(settings.folder(first) / CHECKPOINT)
     folder.mkdir(parents=True, exist_ok=True)
     unseen = word_set(first.fold)
     original = model.token_vectors.numpy()
     retrofitted = model.token_table().detach().numpy()
     paths = {
-        "cosine": cosine_matrices(original, retrofitted, folder / "cosine.png", first.embeddings),
-        "pca": pca(retrofitted, unseen, folder / "pca.png"),
+        "cosine": cosine_matrices(original, retrofitted, folder / FILES["cosine"], first.embeddings),
+        "pca": pca(retrofitted, unseen, folder / FILES["pca"]),
     }
-    if prae is not None:
-        paths["trajectories"] = trajectories(settings, first, prae, recordings, folder / "trajectories.png")
+    if prae is not None and (settings.folder(prae) / CHECKPOINT).is_file():
+        paths["trajectories"] = trajectories(settings, first, prae, recordings, folder / FILES["trajectories"])
+    elif prae is not None and "trajectories" in kept:
+        paths["trajectories"] = kept["trajectories"]
     return paths
 
 

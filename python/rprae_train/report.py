@@ -635,6 +635,7 @@ def _runs(ctx: Context) -> str:
             [r.name, str(res["run"]["iteration"]) if res else "–", f"{res['train_seconds'] / 60:.1f}" if res else "–"]
         )
     return (
-        "## Runs\n\nEach run's folder under `runs/` holds its checkpoint, its log.jsonl and its evaluation.json.\n\n"
-        + _table(["run", "iterations", "training min"], rows)
+        "## Runs\n\nEach run's folder under `runs/` holds its checkpoint, its log.jsonl and its evaluation.json; "
+        "the evaluation alone is enough to report a run, so a folder that keeps only those continues the "
+        "reproduction with the runs it lacks.\n\n" + _table(["run", "iterations", "training min"], rows)
     )

@@ -1,7 +1,11 @@
 """`rprae reproduce`: every run of a plan (rprae_train.plan) trained in parallel processes, evaluated, reported.
 
 A run whose evaluation exists is done; any other is resumed from its
-checkpoint, so an interrupted reproduction continues where it stopped. Runs
+checkpoint, so an interrupted reproduction continues where it stopped. An
+evaluation is the whole of a finished run that a report needs: a folder that
+keeps only the evaluation files (docs/reproduction/runs/ in the repository)
+continues a reproduction on another machine, and an evaluation written under
+another recipe (model or training config) is refused, not mixed in. Runs
 are single-threaded processes, `jobs` at a time: one process per core runs
 each at full speed (docs/benchmarks.md), which beats one process on several
 threads.
@@ -14,6 +18,7 @@ import multiprocessing
 import time
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from pathlib import Path
+from typing import Any
 
 from rprae_rt._files import write_text
 from rprae_train import figures, report, results
@@ -29,7 +34,7 @@ def execute(spec: RunSpec, settings: Settings) -> RunResult:
     folder = settings.folder(spec)
     done = folder / EVALUATION
     if done.is_file():
-        return results.check(json.loads(done.read_text()), str(done))
+        return same_recipe(results.check(json.loads(done.read_text()), str(done)), spec, settings, str(done))
     sequences = nao.load(settings.data)
     emb = embeddings.load(spec.embeddings)
     preset = config.preset(settings.preset, model=spec.model, embed_dim=emb.dim, schedule=spec.schedule)
@@ -44,6 +49,36 @@ def execute(spec: RunSpec, settings: Settings) -> RunResult:
     }
     write_text(done, json.dumps(result, indent=1))
     return result
+
+
+def same_recipe(result: RunResult, spec: RunSpec, settings: Settings, source: str) -> RunResult:
+    """`result` when it was trained as `spec` under `settings.preset` would be; else ValueError naming what differs."""
+    from rprae_train import config
+
+    run = result["run"]
+    want = config.preset(
+        settings.preset, model=spec.model, embed_dim=run["model_config"]["embed_dim"], schedule=spec.schedule
+    )
+    pairs = [
+        ("preset", run["preset"], want.name),
+        *_differences(
+            "model_config", config.ModelConfig.from_dict(run["model_config"]).to_dict(), want.model.to_dict()
+        ),
+        *_differences(
+            "train_config", config.TrainConfig.from_dict(run["train_config"]).to_dict(), want.train.to_dict()
+        ),
+    ]
+    differ = [f"{name} {got!r}, this plan's {wanted!r}" for name, got, wanted in pairs if got != wanted]
+    if differ:
+        raise ValueError(
+            f"{source} was trained under another recipe ({'; '.join(differ)}): delete its run folder to train it "
+            "again, or reproduce into another --out"
+        )
+    return result
+
+
+def _differences(part: str, got: dict[str, Any], wanted: dict[str, Any]) -> list[tuple[str, Any, Any]]:
+    return [(f"{part}.{k}", got.get(k), v) for k, v in wanted.items()]
 
 
 def run_all(runs: list[RunSpec], settings: Settings, jobs: int, *, progress: bool = True) -> dict[str, RunResult]:
