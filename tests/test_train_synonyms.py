@@ -25,3 +25,17 @@ def test_group_of():
     assert synonyms.group_of("olive") == "green"
     with pytest.raises(ValueError, match="'purple' is not in the vocabulary"):
         synonyms.group_of("purple")
+
+
+def test_the_thesaurus_list_holds_new_words_of_every_group_each_in_one_group():
+    """tests/data/thesaurus.json (WordNet 3.0): synonyms for the open-vocabulary tests, none of them Table I's."""
+    import json
+    from pathlib import Path
+
+    thesaurus = json.loads((Path(__file__).parent / "data" / "thesaurus.json").read_text())
+    assert "WordNet 3.0" in thesaurus["source"]
+    groups = thesaurus["groups"]
+    assert set(groups) == set(synonyms.GROUPS) and all(groups.values())
+    words = [w for ws in groups.values() for w in ws]
+    assert len(words) == len(set(words)) and not set(words) & set(synonyms.WORDS)
+    assert all(w.isalpha() and w.islower() for w in words)
