@@ -197,6 +197,8 @@ def test_bad_arguments_are_named(nao_data, tmp_path, capsys):
     assert "--seeds takes comma-separated integers" in capsys.readouterr().err
     assert cli.main([*base, "--report", "../r.md"]) == 2
     assert "--report is a file name" in capsys.readouterr().err
+    assert cli.main([*base, "--device", "tpu"]) == 2
+    assert "device must be cpu, cuda or cuda:N, got 'tpu'" in capsys.readouterr().err
 
 
 def test_the_protocol_states_the_retrofit_noise_of_a_preset_that_has_it():

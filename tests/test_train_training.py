@@ -122,6 +122,18 @@ def test_a_checkpoint_from_before_a_config_field_existed_resumes_with_its_defaul
         trainer(emb, fake_data).restore(state)
 
 
+def test_a_device_this_torch_cannot_train_on_is_named():
+    assert train.device("cpu") == torch.device("cpu")
+    with pytest.raises(ValueError, match="device must be cpu, cuda or cuda:N, got 'tpu'"):
+        train.device("tpu")
+    if not torch.cuda.is_available():
+        with pytest.raises(ValueError, match=r"device 'cuda': this torch sees no CUDA GPU"):
+            train.device("cuda")
+    else:
+        with pytest.raises(ValueError, match=r"device 'cuda:99': this machine has \d+ CUDA GPU"):
+            train.device("cuda:99")
+
+
 def test_bad_checkpoints_are_refused(tmp_path):
     with pytest.raises(FileNotFoundError, match="checkpoint not found"):
         checkpoint.read(tmp_path / "none.pt")

@@ -76,6 +76,7 @@ def register_train(sub: Any) -> None:
         "--schedule", choices=["alternate", "joint"], help="alternate: Algorithm 1 (default); joint: the ablation"
     )
     p.add_argument("--threads", type=positive, help="torch threads (default 1)")
+    p.add_argument("--device", default="cpu", help="cpu (default), cuda or cuda:N; a run resumes on any device")
     p.add_argument("--checkpoint-every", type=positive, help="iterations between checkpoints")
     p.add_argument(
         "--retrofit-noise",
@@ -123,7 +124,7 @@ def train_command(args: argparse.Namespace) -> int:
     if args.stop_gradient is not None:
         overrides["detach_stop"] = args.stop_gradient == "detached"
     preset = config.preset(args.preset, model=args.model, embed_dim=emb.dim, **overrides)
-    run = train.Run(args.model, preset, args.fold, args.seed, emb, "all" if args.all_actions else "train")
+    run = train.Run(args.model, preset, args.fold, args.seed, emb, "all" if args.all_actions else "train", args.device)
     ckpt = train.train(run, nao.load(args.data), Path(args.out), resume=args.resume, progress=not args.quiet)
     print(f"checkpoint: {ckpt}")
     return 0
@@ -197,6 +198,7 @@ def register_reproduce(sub: Any) -> None:
     p.add_argument("--preset", default="cpu", help="paper, cpu (default), cpu-noise or tiny")
     p.add_argument("--folds", default="1,2,3,4,5", help="comma-separated folds (default all five)")
     p.add_argument("--jobs", type=positive, help="training processes at a time (default: the number of CPUs)")
+    p.add_argument("--device", default="cpu", help="where the runs train: cpu (default), cuda or cuda:N")
     p.add_argument(
         "--embeddings",
         default="glove-6b-50d,minilm-l6-v2-pca50",
@@ -222,7 +224,7 @@ def reproduce_command(args: argparse.Namespace) -> int:
     import os
 
     from rprae_rt.nao import find_root
-    from rprae_train import config, plan, reproduce
+    from rprae_train import config, plan, reproduce, train
 
     if args.preset not in config.PRESETS:
         raise ValueError(f"unknown preset {args.preset!r}; choose from {', '.join(config.PRESETS)}")
@@ -244,7 +246,8 @@ def reproduce_command(args: argparse.Namespace) -> int:
         raise ValueError(f"--report is a file name (NAME.md) inside --out, got {args.report!r}")
     runs = plan.plan(embeddings, folds, ablation, seeds)
     jobs = args.jobs or min(os.cpu_count() or 1, len(runs))
-    settings = plan.Settings(find_root(args.data), Path(args.out), args.preset, args.report)
+    train.device(args.device)  # refused here, not in every worker
+    settings = plan.Settings(find_root(args.data), Path(args.out), args.preset, args.report, args.device)
     print(f"report: {reproduce.reproduce(settings, runs, jobs, progress=not args.quiet)}")
     return 0
 

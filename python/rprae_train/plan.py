@@ -46,6 +46,7 @@ class Settings:
     out: Path
     preset: str = "cpu"
     report: str = "report.md"  # the report's file name in `out`
+    device: str = "cpu"  # where the runs train (rprae_train.train.device)
 
     def folder(self, spec: RunSpec) -> Path:
         return self.out / "runs" / spec.name

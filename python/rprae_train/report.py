@@ -216,9 +216,10 @@ def _command(ctx: Context) -> str:
     ablation = next((r.embeddings for r in ctx.runs if r.schedule == "joint"), "none")
     seeds = ",".join(str(k) for k in sorted({r.seed for r in ctx.runs}))
     report = "" if s.report == "report.md" else f" --report {s.report}"
+    device = "" if s.device == "cpu" else f" --device {s.device}"
     return (
         f"rprae reproduce --data {s.data} --out {s.out} --preset {s.preset} --folds {folds} "
-        f"--embeddings {embeddings} --ablation {ablation} --seeds {seeds} --jobs {ctx.jobs}{report}"
+        f"--embeddings {embeddings} --ablation {ablation} --seeds {seeds} --jobs {ctx.jobs}{device}{report}"
     )
 
 

@@ -39,7 +39,11 @@ def execute(spec: RunSpec, settings: Settings) -> RunResult:
     emb = embeddings.load(spec.embeddings)
     preset = config.preset(settings.preset, model=spec.model, embed_dim=emb.dim, schedule=spec.schedule)
     ckpt = train.train(
-        train.Run(spec.model, preset, spec.fold, spec.seed, emb), sequences, folder, resume=True, progress=False
+        train.Run(spec.model, preset, spec.fold, spec.seed, emb, device=settings.device),
+        sequences,
+        folder,
+        resume=True,
+        progress=False,
     )
     result: RunResult = {
         **evaluate.checkpoint_report(ckpt, sequences),

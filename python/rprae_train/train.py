@@ -43,10 +43,28 @@ def updates(i: int, cfg: TrainConfig, has_retrofit: bool) -> tuple[bool, bool]:
     return ae, not ae
 
 
-class PairData:
-    """One fold's training pairs as tensors; `batch(idx)` gathers a Batch."""
+def device(name: str) -> torch.device:
+    """`name` ("cpu", "cuda", "cuda:N") as a device this torch can train on; ValueError naming what is missing."""
+    if name == "cpu":
+        return torch.device("cpu")
+    if name != "cuda" and not (name.startswith("cuda:") and name[5:].isdigit()):
+        raise ValueError(f"device must be cpu, cuda or cuda:N, got {name!r}")
+    if not torch.cuda.is_available():
+        raise ValueError(f"device {name!r}: this torch sees no CUDA GPU (torch.cuda.is_available() is False)")
+    chosen = torch.device(name)
+    if chosen.index is not None and chosen.index >= torch.cuda.device_count():
+        raise ValueError(f"device {name!r}: this machine has {torch.cuda.device_count()} CUDA GPU(s)")
+    # cuBLAS is deterministic only with a fixed workspace, set before its first use.
+    os.environ.setdefault("CUBLAS_WORKSPACE_CONFIG", ":4096:8")
+    return chosen
 
-    def __init__(self, sequences: list[Recording], fold: Fold, actions: Actions = "train") -> None:
+
+class PairData:
+    """One fold's training pairs as tensors on `device`; `batch(idx)` gathers a Batch."""
+
+    def __init__(
+        self, sequences: list[Recording], fold: Fold, actions: Actions = "train", on: torch.device | None = None
+    ) -> None:
         pairs = fold.training_pairs(sequences, actions)
         if not pairs:
             raise ValueError(f"fold {fold.k} has no training pairs: are there training actions in the data?")
@@ -56,16 +74,18 @@ class PairData:
         self.pattern = torch.tensor([s.pattern for s in sequences])
         self.pair_seq = torch.tensor([i for i, _ in pairs])
         self.pair_words = torch.tensor([[TOKENS.index(w) for w in d] for _, d in pairs])
+        if on is not None:
+            for name in ("joints", "lengths", "image", "pattern", "pair_seq", "pair_words"):
+                setattr(self, name, getattr(self, name).to(on))
 
     def __len__(self) -> int:
         return len(self.pair_seq)
 
     def batch(self, idx: np.ndarray) -> losses.Batch:
-        seq = self.pair_seq[idx]
+        seq = self.pair_seq[torch.from_numpy(idx).to(self.pair_seq.device)]
         steps = int(self.lengths[seq].max())
-        return losses.Batch(
-            self.joints[seq, :steps], self.lengths[seq], self.image[seq], self.pair_words[idx], self.pattern[seq]
-        )
+        words = self.pair_words[torch.from_numpy(idx).to(self.pair_words.device)]
+        return losses.Batch(self.joints[seq, :steps], self.lengths[seq], self.image[seq], words, self.pattern[seq])
 
 
 @dataclass
@@ -78,21 +98,24 @@ class Run:
     seed: int
     embeddings: Embeddings
     actions: Actions = "train"  # "all": train on the test actions too (fold 0, for a shipped model)
+    device: str = "cpu"  # where to train ("cuda", "cuda:N"); not part of the recipe: a run resumes on any device
 
 
 class Trainer:
     def __init__(self, run: Run, sequences: list[Recording]) -> None:
         self.run = run
         self.cfg = run.preset.train
+        self.device = device(run.device)
         torch.set_num_threads(self.cfg.threads)
-        torch.use_deterministic_algorithms(True)
+        # On a GPU some ops have no deterministic kernel: there torch warns instead of refusing ("where torch allows").
+        torch.use_deterministic_algorithms(True, warn_only=self.device.type == "cuda")
         # Its default NaN-filling of every new tensor cost 80% of an iteration; results do not depend on it.
         torch.utils.deterministic.fill_uninitialized_memory = False  # type: ignore[attr-defined]
         torch.manual_seed(run.seed)
-        self.data = PairData(sequences, Fold(run.fold), run.actions)
+        self.data = PairData(sequences, Fold(run.fold), run.actions, self.device)
         self.scenes, self.initial_posture = nao.scenes(sequences), nao.initial_posture(sequences)  # for export
         vectors = torch.from_numpy(run.embeddings.table(TOKENS))
-        self.model = RPRAE(run.preset.model, vectors)
+        self.model = RPRAE(run.preset.model, vectors).to(self.device)
         self.opt_ae = torch.optim.Adam(self.model.autoencoder_parameters(), lr=self.cfg.lr)
         self.opt_rf = (
             torch.optim.Adam(self.model.retrofit.parameters(), lr=self.cfg.lr) if self.model.retrofit else None
@@ -114,7 +137,8 @@ class Trainer:
         resumed run draws the same."""
         if self.noise is None:
             return None
-        return self.noise.sample(torch.Generator().manual_seed(self.run.seed * 1_000_003 + self.iteration))
+        draw = self.noise.sample(torch.Generator().manual_seed(self.run.seed * 1_000_003 + self.iteration))
+        return draw.to(self.device)  # drawn on the CPU: the same noise on every device
 
     def step(self) -> dict[str, float]:
         """One iteration of Algorithm 1; returns its losses."""
