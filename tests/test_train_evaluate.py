@@ -107,6 +107,24 @@ def test_replaying_the_paired_recording_scores_perfectly(subset):
 
 
 @pytest.mark.nao
+def test_by_pattern_tells_the_wrong_arm_from_the_wrong_verb_and_speed(subset):
+    """An agent that acts each command with the other arm: verb and speed right, arm never, so never achieved."""
+
+    class OtherArmAgent(ReplayAgent):
+        def act(self, words, images, starts):
+            by_pattern = {s.pattern: s for s in subset}
+            mirror = [(p := self.by_image[im.tobytes()].pattern) + (3 if p % 6 < 3 else -3) for im in images]
+            return [by_pattern[m].joints for m in mirror]
+
+    test = [s for s in subset if s.split == "test"]
+    right = evaluate.by_pattern(evaluate.experiment2(ReplayAgent(subset), test, Fold(3)), test)
+    wrong = evaluate.by_pattern(evaluate.experiment2(OtherArmAgent(subset), test, Fold(3)), test)
+    assert set(right) == set(wrong) == {str(s.pattern) for s in test} and len(right) == 18
+    assert all(r == {"cases": 64.0, "verb": 1.0, "arm": 1.0, "speed": 1.0, "proxy": 1.0} for r in right.values())
+    assert all(w == {"cases": 64.0, "verb": 1.0, "arm": 0.0, "speed": 1.0, "proxy": 0.0} for w in wrong.values())
+
+
+@pytest.mark.nao
 def test_always_the_wrong_speed_scores_zero_on_metric_2(subset):
     e2 = evaluate.experiment2(ReplayAgent(subset, wrong_speed=True), subset[::6], Fold(1))
     assert not any(c.speed_success for c in e2)

@@ -20,6 +20,7 @@ SECTIONS = (
     "## Table IV",
     "## Table V",
     "## Table VI",
+    "## Test actions with seen words, by pattern",
     "## The still arm",
     "## Which pre-trained embeddings",
     "## Per held-out word",

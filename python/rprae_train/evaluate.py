@@ -26,6 +26,7 @@ from rprae_train.results import (
     Evaluation,
     Grounding,
     Nearest,
+    PatternScores,
     Reenact,
     SplitSummary,
     WordScores,
@@ -69,6 +70,7 @@ class ActCase:
     speed_success: bool
     achieved: bool  # Metric 3's proxy
     still: float  # how far the arm that should stay still moves (metrics.still_arm_motion)
+    nearest: int  # the pattern of the DTW-nearest recording
 
     @property
     def n_unseen(self) -> int:
@@ -123,6 +125,7 @@ def experiment2(agent: Agent, sequences: list[Recording], fold: Fold, batch: int
                     metrics.speed_success(len(g), s.speed),
                     metrics.proxy_achieved(int(near), len(g), s.verb, arm, s.speed),
                     metrics.still_arm_motion(g, arm),
+                    int(near),
                 )
             )
     return out
@@ -216,9 +219,29 @@ def by_unseen_word(cases: list[ActCase], fold: Fold) -> dict[str, WordScores]:
     return out
 
 
+def by_pattern(cases: list[ActCase], sequences: list[Recording]) -> dict[str, PatternScores]:
+    """For each pattern of `cases`, what its seen-word descriptions got right (see PatternScores)."""
+    seen: dict[int, list[ActCase]] = {}
+    for c in cases:
+        if c.n_unseen == 0:
+            seen.setdefault(sequences[c.index].pattern, []).append(c)
+    out: dict[str, PatternScores] = {}
+    for pattern, cs in sorted(seen.items()):
+        s = sequences[cs[0].index]
+        arm = metrics.instructed_arm(s.color, s.left_color, s.right_color)
+        out[str(pattern)] = {
+            "cases": float(len(cs)),
+            "verb": rate([movement(c.nearest)[0] == s.verb for c in cs]),
+            "arm": rate([movement(c.nearest)[1] == arm for c in cs]),
+            "speed": rate([c.speed_success for c in cs]),
+            "proxy": rate([c.achieved for c in cs]),
+        }
+    return out
+
+
 def report(agent: Agent, sequences: list[Recording], fold: Fold) -> Evaluation:
     """Experiments 1 and 2 and the reenactment as plain data: summary (per action split), reenact (all
-    recordings), by_parts_of_speech (per split), test_by_unseen_word."""
+    recordings), by_parts_of_speech (per split), test_by_unseen_word, test_by_pattern."""
     e1 = experiment1(agent, sequences)
     e2 = experiment2(agent, sequences, fold)
     re = reenactment(agent, sequences)
@@ -228,6 +251,7 @@ def report(agent: Agent, sequences: list[Recording], fold: Fold) -> Evaluation:
         "reenact": _reenact_summary(re),
         "by_parts_of_speech": {sp: by_parts_of_speech([c for c in e2 if split[c.index] == sp]) for sp in SPLITS},
         "test_by_unseen_word": by_unseen_word([c for c in e2 if split[c.index] == "test"], fold),
+        "test_by_pattern": by_pattern([c for c in e2 if split[c.index] == "test"], sequences),
     }
 
 

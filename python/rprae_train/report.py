@@ -53,6 +53,7 @@ def render(ctx: Context) -> str:
         ),
         _by_unseen(ctx, "Table V: speed success (Metric 2)", "speed", _percent, _paper_speed),
         _table6(ctx),
+        _by_pattern(ctx),
         _by_unseen(
             ctx,
             "The still arm: how far the arm that should stay still moves (normalized units; recordings about 0.02)",
@@ -387,6 +388,40 @@ def _table6(ctx: Context) -> str:
         + tables
         + "\n\n"
         + _by_unseen_tables(ctx, "proxy", _percent)
+    )
+
+
+def _by_pattern(ctx: Context) -> str:
+    """Each test pattern's seen-word descriptions: how often verb, arm and speed were right, per model."""
+    from rprae_rt.nao import ARRANGEMENTS, movement
+
+    have = [r for r in ctx.runs if "test_by_pattern" in ctx.results.get(r.name, {})]
+    patterns = sorted({int(p) for r in have for p in ctx.results[r.name]["test_by_pattern"]})
+    groups = [g for g in _groups(ctx) if any((r.label, r.embeddings) == g for r in have)]
+    rows = []
+    for p in patterns:
+        verb, arm, speed = movement(p)
+        cells = []
+        for label, e in groups:
+            found = [
+                ctx.results[r.name]["test_by_pattern"][str(p)]
+                for r in have
+                if (r.label, r.embeddings) == (label, e) and str(p) in ctx.results[r.name]["test_by_pattern"]
+            ]
+            means = (100 * float(np.mean([f[k] for f in found])) for k in ("verb", "arm", "speed"))
+            cells.append(" / ".join(f"{m:.0f}" for m in means) if found else "–")
+        left, right = ARRANGEMENTS[(p % 36) // 6]
+        rows.append([str(p), f"{verb}, {arm} arm, {speed}", f"{left}, {right}", *cells])
+    if not rows:
+        return "## Test actions with seen words, by pattern\n\nNone of these runs' evaluations has it."
+    return (
+        "## Test actions with seen words, by pattern\n\n"
+        "For each test pattern, its descriptions made of seen words only, acted in each recording's scene: how "
+        "often the DTW-nearest recording has the instructed verb / the arm on the side of the instructed color's "
+        "cube / the generated length the instructed speed (%, mean over the runs of a model that have it: "
+        f"{len(have)} of {len(ctx.runs)}). A test pattern's movement is always a trained one (the arrangement "
+        "changes the colors, not the movement): what it tests is choosing it in a new combination.\n\n"
+        + _table(["pattern", "instructed", "cubes (left, right)", *(_name(label, e) for label, e in groups)], rows)
     )
 
 

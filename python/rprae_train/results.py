@@ -37,6 +37,17 @@ class WordScores(TypedDict):
     proxy: float
 
 
+class PatternScores(TypedDict):
+    """How a test pattern's seen-word descriptions were acted: how often the DTW-nearest recording has the
+    instructed verb, the instructed arm, the generated length the instructed speed, and all three (the proxy)."""
+
+    cases: float
+    verb: float
+    arm: float
+    speed: float
+    proxy: float
+
+
 class Nearest(TypedDict):
     nearest: str
     cosine: float
@@ -56,6 +67,7 @@ class Evaluation(TypedDict):
     reenact: Reenact  # every recording
     by_parts_of_speech: dict[str, dict[str, float]]  # per split: Table VI's columns
     test_by_unseen_word: dict[str, WordScores]
+    test_by_pattern: dict[str, PatternScores]  # str(pattern) -> its seen-word descriptions' scores
 
 
 class CheckpointEvaluation(Evaluation):
@@ -73,9 +85,13 @@ class RunResult(CheckpointEvaluation):
     train_seconds: float
 
 
+# Fields added after evaluations were first committed: a report shows them where its runs have them.
+OPTIONAL = ("test_by_pattern",)
+
+
 def check(d: Any, source: str) -> RunResult:
     """`d` (a parsed evaluation.json) with every field a report reads; ValueError names `source` and the field."""
-    expected = {**RunResult.__annotations__}
+    expected = {k: v for k, v in RunResult.__annotations__.items() if k not in OPTIONAL}
     if not isinstance(d, dict):
         raise ValueError(f"{source}: not an evaluation (a JSON object), got {type(d).__name__}")
     missing = [k for k in expected if k not in d]
