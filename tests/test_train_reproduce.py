@@ -179,6 +179,39 @@ def test_an_evaluation_trained_under_another_recipe_is_refused(reproduction, nao
         reproduce.execute(spec, plan.Settings(nao_data, tmp_path, "tiny"))
 
 
+def test_a_worker_ends_when_the_reproduction_that_started_it_is_killed(tmp_path):
+    """So that it does not train on beside the reproduction that resumes its run."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    driver = subprocess.Popen(
+        [
+            sys.executable,
+            "-c",
+            "import multiprocessing, os, time\n"
+            "from concurrent.futures import ProcessPoolExecutor\n"
+            "from rprae_train.reproduce import exit_with_parent\n"
+            "if __name__ == '__main__':\n"
+            "    pool = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context('spawn'), "
+            "initializer=exit_with_parent)\n"
+            "    print(pool.submit(os.getpid).result(), flush=True)\n"
+            "    pool.submit(time.sleep, 600)\n"
+            "    time.sleep(600)\n",
+        ],
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    worker = int(driver.stdout.readline())
+    driver.send_signal(signal.SIGKILL)
+    driver.communicate()
+    deadline = time.monotonic() + 30
+    while Path(f"/proc/{worker}").exists() and "zombie" not in Path(f"/proc/{worker}/status").read_text():
+        assert time.monotonic() < deadline, "the worker outlived its reproduction by 30 s"
+        time.sleep(0.1)
+
+
 def test_bad_arguments_are_named(nao_data, tmp_path, capsys):
     base = ["reproduce", "--data", str(nao_data), "--out", str(tmp_path)]
     assert cli.main([*base, "--folds", "0,6"]) == 2

@@ -203,6 +203,24 @@ def test_resume_after_sigkill_gives_the_weights_of_an_uninterrupted_run(small_em
     assert iterations == list(range(1, 401))
 
 
+def test_a_second_process_on_a_run_folder_being_trained_is_refused(small_embeddings, fake_data, tmp_path):
+    _, emb_path = small_embeddings
+    args = ["--data", str(fake_data), "--fold", "1", "--preset", "tiny", "--embeddings", str(emb_path)]
+    first = rprae_train(*args, "--iterations", "100000", "--checkpoint-every", "10", "--out", str(tmp_path))
+    try:
+        deadline = time.monotonic() + 120
+        while not (tmp_path / "checkpoint.pt").exists():
+            assert first.poll() is None and time.monotonic() < deadline, "the first run ended early"
+            time.sleep(0.05)
+        rc, err = finish(rprae_train(*args, "--iterations", "100000", "--out", str(tmp_path), "--resume"))
+        assert rc == 2 and f"{tmp_path}: another process is training this run (it holds train.lock)" in err
+    finally:
+        first.kill()
+        first.communicate()
+    rc, err = finish(rprae_train(*args, "--iterations", "3", "--out", str(tmp_path / "next")))
+    assert rc == 0, err  # the lock went with its process
+
+
 def test_existing_output_needs_resume(small_embeddings, fake_data, tmp_path):
     _, emb_path = small_embeddings
     args = [

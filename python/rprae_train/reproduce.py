@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import json
 import multiprocessing
+import os
+import threading
 import time
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from pathlib import Path
@@ -85,6 +87,14 @@ def _differences(part: str, got: dict[str, Any], wanted: dict[str, Any]) -> list
     return [(f"{part}.{k}", got.get(k), v) for k, v in wanted.items()]
 
 
+def exit_with_parent() -> None:
+    """A worker's initializer: the worker ends when the reproduction that started it dies (even by SIGKILL),
+    rather than train on beside the reproduction that resumes its run."""
+    parent = multiprocessing.parent_process()
+    if parent is not None:
+        threading.Thread(target=lambda: (parent.join(), os._exit(1)), daemon=True).start()
+
+
 def run_all(runs: list[RunSpec], settings: Settings, jobs: int, *, progress: bool = True) -> dict[str, RunResult]:
     """Every run, `jobs` processes at a time, with one progress bar over all their iterations."""
     from tqdm import tqdm
@@ -106,7 +116,9 @@ def run_all(runs: list[RunSpec], settings: Settings, jobs: int, *, progress: boo
         dynamic_ncols=True,
     )
     # spawn, not fork: torch's thread pools do not survive a fork.
-    with ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
+    with ProcessPoolExecutor(
+        max_workers=jobs, mp_context=multiprocessing.get_context("spawn"), initializer=exit_with_parent
+    ) as pool:
         futures: dict[Future[RunResult], RunSpec] = {pool.submit(execute, spec, settings): spec for spec in runs}
         pending = set(futures)
         try:

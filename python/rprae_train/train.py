@@ -9,10 +9,11 @@ the "joint" schedule (an ablation) updates both on every iteration.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import time
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -230,11 +231,39 @@ def train(run: Run, sequences: list[Recording], out: Path, *, resume: bool = Fal
     out/log.jsonl gets one line per iteration (retrofit-only iterations have no
     action and stop losses: they are not computed); a checkpoint is written every
     `checkpoint_every` iterations and at the end. With `resume`, an existing
-    checkpoint is continued (the log is cut back to it).
+    checkpoint is continued (the log is cut back to it). One process at a time trains a folder (`exclusive`).
     """
+    trainer = Trainer(run, sequences)
+    out.mkdir(parents=True, exist_ok=True)
+    with exclusive(out / LOCK):
+        return _train(trainer, run, out, resume, progress)
+
+
+LOCK = "train.lock"
+
+
+@contextlib.contextmanager
+def exclusive(path: Path) -> Iterator[None]:
+    """Hold `path` locked while training, so that a second process on the same run folder is refused rather than
+    interleave its checkpoints and log with the first's; the lock goes when its process does."""
+    try:
+        import fcntl
+    except ImportError:  # not POSIX: no lock
+        yield
+        return
+    with open(path, "a") as f:
+        try:
+            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise BlockingIOError(
+                f"{path.parent}: another process is training this run (it holds {path.name}); wait for it or stop it"
+            ) from None
+        yield
+
+
+def _train(trainer: Trainer, run: Run, out: Path, resume: bool, progress: bool) -> Path:
     from tqdm import tqdm
 
-    trainer = Trainer(run, sequences)
     ckpt, log = out / "checkpoint.pt", out / "log.jsonl"
     if ckpt.exists():
         if not resume:
@@ -243,7 +272,6 @@ def train(run: Run, sequences: list[Recording], out: Path, *, resume: bool = Fal
         _cut_log(log, trainer.iteration)
     elif log.exists():
         log.unlink()
-    out.mkdir(parents=True, exist_ok=True)
     total = trainer.cfg.iterations
     bar = tqdm(
         total=total,
