@@ -14,6 +14,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from rprae_rt._files import write_text
 from rprae_rt.cli import positive
 
 Handler = Callable[[argparse.Namespace], int]
@@ -180,8 +181,7 @@ def evaluate_command(args: argparse.Namespace) -> int:
         + ", ".join(f"{w} {r['speed']:.0%}/{r['proxy']:.0%}" for w, r in words.items())
     )
     if args.json:
-        with open(args.json, "w") as f:
-            json.dump(result, f, indent=2)
+        write_text(Path(args.json), json.dumps(result, indent=2))
     return 0
 
 
