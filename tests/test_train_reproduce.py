@@ -23,6 +23,7 @@ SECTIONS = (
     "## Test actions with seen words, by pattern",
     "## The still arm",
     "## Which pre-trained embeddings",
+    "## Per run",
     "## Per held-out word",
     "## Figures",
     "## Runs",
@@ -88,6 +89,8 @@ def test_every_table_puts_the_papers_values_beside_ours(reproduction):
     targets = report.split("## Targets", 1)[1].split("\n## ", 1)[0]
     assert "DTW at most 3.13 (the paper's rPRAE)" in targets and "at least 98.89%" in targets
     assert targets.count("**met**") + targets.count("**not met**") == 8  # 8 targets for rPRAE with PRAE beside it
+    # the paper's Table IV read with the data's distances: (41.8 - 16.35) / (41.8 - 3.13)
+    assert "words (DTW 16.35) comes to 66% right movements, where its robot achieved 94.4%" in targets
 
 
 def test_report_names_the_exact_command(reproduction):
@@ -109,7 +112,7 @@ def test_evaluations_match_rprae_evaluate(reproduction, nao_data):
 
 def test_render_formats_stored_results_and_reads_no_data_or_checkpoint(reproduction, tmp_path):
     from rprae_train import report, results
-    from rprae_train.plan import Settings, plan
+    from rprae_train.plan import RunSpec, Settings, plan
 
     runs = plan(["glove-6b-50d"], [4], "glove-6b-50d")
     done = {
@@ -121,6 +124,13 @@ def test_render_formats_stored_results_and_reads_no_data_or_checkpoint(reproduct
     text = report.render(report.Context(settings, runs, done, {}, 2, 60.0, distances))
     assert "the mean DTW between recordings is 1.00 for the same pattern" in text and "| rPRAE, glove-6b-50d |" in text
     assert not (tmp_path / "nowhere").exists()
+    assert "Per seed" not in text
+    seed1 = [RunSpec(r.model, r.schedule, r.embeddings, r.fold, 1) for r in runs]
+    again = {**done, **{r.name: done[r.name.replace("seed1", "seed0")] for r in seed1}}
+    two_seeds = [*runs, *seed1]
+    text = report.render(report.Context(settings, two_seeds, again, {}, 2, 60.0, distances))
+    per_seed = text.split("Per seed, means over its folds:", 1)[1]
+    assert "| rPRAE, glove-6b-50d | 0 | 1 |" in per_seed and "| rPRAE, glove-6b-50d | 1 | 1 |" in per_seed
 
 
 def test_an_evaluation_without_a_field_the_report_reads_is_refused():

@@ -61,6 +61,7 @@ def render(ctx: Context) -> str:
             _number,
         ),
         _embeddings(ctx),
+        _per_run(ctx),
         _per_word(ctx),
         _grounding(ctx),
         _figures(ctx),
@@ -471,6 +472,55 @@ def _embeddings(ctx: Context) -> str:
     )
 
 
+# The per-run and per-seed tables' columns: (header, pick, format of one value).
+_KEY_COLUMNS: tuple[tuple[str, Pick, Callable[[float], str]], ...] = (
+    ("train DTW 0", at("summary", "train", "dtw", "0"), lambda v: f"{v:.2f}"),
+    ("test DTW 0", at("summary", "test", "dtw", "0"), lambda v: f"{v:.2f}"),
+    ("test proxy 0", at("summary", "test", "proxy", "0"), lambda v: f"{100 * v:.1f}"),
+    *((f"test speed {n}", at("summary", "test", "speed", n), lambda v: f"{100 * v:.1f}") for n in N_UNSEEN[1:]),
+    *((f"test proxy {n}", at("summary", "test", "proxy", n), lambda v: f"{100 * v:.1f}") for n in N_UNSEEN[1:]),
+    ("reenact verb+arm", at("reenact", "movement"), lambda v: f"{100 * v:.1f}"),
+    ("Exp. 1 test", at("summary", "test", "experiment1"), lambda v: f"{100 * v:.1f}"),
+)
+
+
+def _per_run(ctx: Context) -> str:
+    """Every run's key numbers, and with several seeds each seed's means over folds (rates in %)."""
+    header = [c[0] for c in _KEY_COLUMNS]
+    rows = [
+        [
+            _name(r.label, r.embeddings),
+            str(r.fold),
+            str(r.seed),
+            *(f(pick(ctx.results[r.name])) for _, pick, f in _KEY_COLUMNS),
+        ]
+        for r in ctx.runs
+        if r.name in ctx.results
+    ]
+    text = "## Per run\n\nRates in %; 0-3: unseen words.\n\n" + _table(["model", "fold", "seed", *header], rows)
+    seeds = sorted({r.seed for r in ctx.runs})
+    if len(seeds) < 2:
+        return text
+    rows = []
+    for label, e in _groups(ctx):
+        for seed in seeds:
+            done = [
+                ctx.results[r.name]
+                for r in ctx.runs
+                if (r.label, r.embeddings, r.seed) == (label, e, seed) and r.name in ctx.results
+            ]
+            if done:
+                rows.append(
+                    [
+                        _name(label, e),
+                        str(seed),
+                        str(len(done)),
+                        *(f(_stats([pick(d) for d in done])[0]) for _, pick, f in _KEY_COLUMNS),
+                    ]
+                )
+    return text + "\n\nPer seed, means over its folds:\n\n" + _table(["model", "seed", "folds", *header], rows)
+
+
 def winner(runs: Sequence[RunSpec], results: dict[str, RunResult]) -> str | None:
     """The embeddings whose rPRAE reads unseen words best: mean Metric 2 over 1-3
     unseen words on test actions, then Metric 3."""
@@ -620,7 +670,48 @@ def _targets(ctx: Context) -> str:
                     e, "rPRAE's proxy at or above PRAE's in every unseen-word column of Table VI", cells, _percent_text
                 )
             )
-    return "## Targets (means over the runs; the bounds are the paper's rPRAE unless said)\n\n" + "\n".join(lines)
+    return (
+        "## Targets (means over the runs; the bounds are the paper's rPRAE unless said)\n\n"
+        + "\n".join(lines)
+        + _consistency(ctx)
+    )
+
+
+def _consistency(ctx: Context) -> str:
+    """What the paper's own Table IV says of its generated test actions, beside its robot's Table VI.
+
+    A generated trajectory is about as far from its recording as a right movement is (the DTW with seen words on
+    training actions) or as another verb or arm is (the data's distance): the mean DTW then gives the share of
+    right movements. Our runs check the estimate against our proxy."""
+    wrong = ctx.distances.get("other")
+    if not wrong:
+        return ""
+    t = paper.tables()
+
+    def share(test: float, right: float) -> float:
+        return (wrong - test) / (wrong - right)
+
+    paper_share = share(t.dtw["test"]["rprae"]["0"][0], t.dtw["train"]["rprae"]["0"][0])
+    ours = []
+    for e in dict.fromkeys(r.embeddings for r in ctx.runs if r.label == "rprae"):
+        test, right, proxy = (
+            _stats(_values(ctx, "rprae", e, at("summary", split, k, "0")))[0]
+            for split, k in (("test", "dtw"), ("train", "dtw"), ("test", "proxy"))
+        )
+        if test == test:
+            ours.append(f"`{e}` {100 * share(test, right):.0f}% (its proxy: {100 * proxy:.1f}%)")
+    three = t.dtw["train"]["rprae"]["3"][0]
+    return (
+        "\n\nReading the robot's numbers beside the paper's own DTW: with the DTW of a right movement taken as "
+        "the one with seen words on training actions, and that of another verb or arm as the data's "
+        f"{wrong:.2f}, a mean DTW gives the share of right movements. The paper's rPRAE on test actions with seen "
+        f"words (DTW {t.dtw['test']['rprae']['0'][0]:.2f}) comes to {100 * paper_share:.0f}% right movements, "
+        f"where its robot achieved {100 * t.achievement['test']['rprae']['none']:.1f}% (one trial per pattern); "
+        f"the same estimate for ours: {'; '.join(ours) or 'no runs'}. On training actions with three unseen words "
+        f"the paper's DTW is {three:.2f}, farther than another verb or arm is, where its robot achieved "
+        f"{100 * t.achievement['train']['rprae']['verb+adj+adv']:.1f}%. The robot's trials "
+        "and the DTW over every description do not measure the same thing; the proxy is of the second kind."
+    )
 
 
 def _bound_line(e: str, what: str, cells: list[tuple[str, float, float, bool]], text: Callable[[float], str]) -> str:

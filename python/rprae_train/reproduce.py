@@ -91,8 +91,14 @@ def exit_with_parent() -> None:
     """A worker's initializer: the worker ends when the reproduction that started it dies (even by SIGKILL),
     rather than train on beside the reproduction that resumes its run."""
     parent = multiprocessing.parent_process()
-    if parent is not None:
-        threading.Thread(target=lambda: (parent.join(), os._exit(1)), daemon=True).start()
+    if parent is None:
+        return
+
+    def watch() -> None:
+        parent.join()
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()
 
 
 def run_all(runs: list[RunSpec], settings: Settings, jobs: int, *, progress: bool = True) -> dict[str, RunResult]:
