@@ -84,6 +84,13 @@ def test_movement_labels():
         nao.movement(72)
 
 
+def test_arrangement_of_a_pattern_is_its_block_of_six_within_a_speed():
+    assert [nao.arrangement_of(p) for p in (0, 5, 6, 35, 36, 41, 42, 71)] == [0, 0, 1, 5, 0, 0, 1, 5]
+    assert nao.ARRANGEMENTS[nao.arrangement_of(9)] == ("green", "red")  # the data card's arrangement 1
+    with pytest.raises(ValueError, match="0..71, got -1"):
+        nao.arrangement_of(-1)
+
+
 @pytest.fixture(scope="module")
 def recordings(nao_data):
     return nao.load(nao_data)

@@ -70,6 +70,13 @@ class Recording:
         return self.verb, self.color, self.speed
 
 
+def arrangement_of(pattern: int) -> int:
+    """The cube arrangement (an index into ARRANGEMENTS) of an action pattern index 0..71."""
+    if not 0 <= pattern < 72:
+        raise ValueError(f"pattern index must be in 0..71, got {pattern}")
+    return (pattern % 36) // 6
+
+
 def movement(pattern: int) -> tuple[str, str, str]:
     """(verb, arm, speed) of an action pattern index 0..71.
 
@@ -134,7 +141,7 @@ def _recording(base: Path, split: str, session: str, name: str) -> Recording:
     if len(vision) != len(joints):
         raise DataError(f"{paths['vision']}: {len(vision)} rows but the behavior file has {len(joints)}")
     verb, arm, speed = movement(pattern)
-    arrangement = (pattern % 36) // 6
+    arrangement = arrangement_of(pattern)
     left, right = ARRANGEMENTS[arrangement]
     rec = Recording(split, session, pattern, joints, vision[0].copy(), verb, arm, speed, arrangement, left, right)
     said = _description(paths["language"])

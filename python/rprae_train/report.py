@@ -394,7 +394,7 @@ def _table6(ctx: Context) -> str:
 
 def _by_pattern(ctx: Context) -> str:
     """Each test pattern's seen-word descriptions: how often verb, arm and speed were right, per model."""
-    from rprae_rt.nao import ARRANGEMENTS, movement
+    from rprae_rt.nao import ARRANGEMENTS, arrangement_of, movement
 
     have = [r for r in ctx.runs if "test_by_pattern" in ctx.results.get(r.name, {})]
     patterns = sorted({int(p) for r in have for p in ctx.results[r.name]["test_by_pattern"]})
@@ -411,7 +411,7 @@ def _by_pattern(ctx: Context) -> str:
             ]
             means = (100 * float(np.mean([f[k] for f in found])) for k in ("verb", "arm", "speed"))
             cells.append(" / ".join(f"{m:.0f}" for m in means) if found else "–")
-        left, right = ARRANGEMENTS[(p % 36) // 6]
+        left, right = ARRANGEMENTS[arrangement_of(p)]
         rows.append([str(p), f"{verb}, {arm} arm, {speed}", f"{left}, {right}", *cells])
     if not rows:
         return "## Test actions with seen words, by pattern\n\nNone of these runs' evaluations has it."

@@ -83,10 +83,12 @@ class PairData:
         return len(self.pair_seq)
 
     def batch(self, idx: np.ndarray) -> losses.Batch:
-        seq = self.pair_seq[torch.from_numpy(idx).to(self.pair_seq.device)]
+        pairs = torch.from_numpy(idx).to(self.pair_seq.device)
+        seq = self.pair_seq[pairs]
         steps = int(self.lengths[seq].max())
-        words = self.pair_words[torch.from_numpy(idx).to(self.pair_words.device)]
-        return losses.Batch(self.joints[seq, :steps], self.lengths[seq], self.image[seq], words, self.pattern[seq])
+        return losses.Batch(
+            self.joints[seq, :steps], self.lengths[seq], self.image[seq], self.pair_words[pairs], self.pattern[seq]
+        )
 
 
 @dataclass
