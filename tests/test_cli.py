@@ -39,15 +39,22 @@ def test_act_and_describe_with_a_bundle(tiny_bundle, tmp_path):
     bundle = str(tiny_bundle[1])
     res = rprae("act", "push red fast", "--bundle", bundle, "--plot", str(tmp_path / "act.png"))
     assert res.returncode == 0, res.stderr
-    assert "'push red fast' in scene (red, yellow):" in res.stdout and "push -> push" in res.stdout
+    assert "'push red fast' in scene (red, yellow) reads as 'push red fast'" in res.stdout
+    assert "'push' -> verb push (a word of the synonym table, similarity 1.00)" in res.stdout
+    assert re.search(
+        r"\d+ steps; largest change of a joint from the initial posture: left arm \d\.\d\d, right arm", res.stdout
+    )
     assert (tmp_path / "act.png").stat().st_size > 1000
-    res = rprae("act", "shove reddish speedily", "--bundle", bundle, "--scene", "green,red", "--json")
+    res = rprae("act", "Speedily shove the reddish cube!", "--bundle", bundle, "--scene", "green,red", "--json")
     out = json.loads(res.stdout)
-    assert out["steps"] == len(out["joints"]) and [g["word"] for g in out["grounding"]] == [
-        "shove",
-        "reddish",
-        "speedily",
+    assert out["steps"] == len(out["joints"]) and out["words"] == ["shove", "reddish", "speedily"]
+    assert out["ignored"] == ["the", "cube"] and set(out["arm_motion"]) == {"left", "right"}
+    assert [(g["word"], g["group"], g["part_of_speech"]) for g in out["grounding"]] == [
+        ("shove", "push", "verb"),
+        ("reddish", "red", "adjective"),
+        ("speedily", "fast", "adverb"),
     ]
+    assert all(g["in_table"] and -1 <= g["similarity"] <= 1 and g["nearest"] for g in out["grounding"])
     np.save(tmp_path / "a.npy", np.array(out["joints"]))
     res = rprae("describe", str(tmp_path / "a.npy"), "--bundle", bundle, "--scene", "green,red")
     assert res.returncode == 0 and len(res.stdout.split()) <= 4

@@ -50,11 +50,11 @@ def test_a_command_with_words_never_paired_with_actions_is_grounded():
     assert [default.model().manifest.groups[g.nearest] for g in unknown.grounding] == ["push", "red", "fast"]
 
 
-def test_a_word_that_reads_as_another_part_of_speech_is_refused():
+def test_a_word_that_reads_as_a_part_of_speech_already_given_is_refused_naming_how_each_word_read():
     with pytest.raises(
         ValueError,
-        match="'hastily' is in the adverb slot but reads as the adjective 'red' .its nearest "
-        "trained word is 'flaming'.",
+        match=r"gives 2 words for the verb \('shove' and 'hastily'\).* 'hastily' -> verb pull "
+        r"\(nearest trained word 'pull', similarity 0.3",
     ):
         rprae_rt.act("shove crimson hastily", scene=("red", "green"))
 

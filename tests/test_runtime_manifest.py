@@ -36,6 +36,11 @@ def test_the_shipped_manifest_reads_back_unchanged():
     assert m.to_dict() == SHIPPED
 
 
+def test_object_nouns_are_optional_for_older_bundles():
+    assert Manifest.from_dict(edited("object_nouns", None)).object_nouns == []
+    assert "cube" in Manifest.from_dict(SHIPPED).object_nouns
+
+
 @pytest.mark.parametrize(
     "path, value, message",
     [
@@ -72,6 +77,10 @@ def test_the_shipped_manifest_reads_back_unchanged():
         ("colors", ["red", "blue"], "colors: 'blue' not in parts_of_speech"),
         ("parts_of_speech:adverb", ["slowly", "push"], "parts_of_speech must list each group once"),
         ("evaluation", [1], "evaluation must be a JSON object"),
+        ("object_nouns", "cube", "object_nouns must be a list of strings"),
+        ("object_nouns", ["cube", "cube"], "object_nouns lists 'cube' twice"),
+        ("object_nouns", ["Cube"], "object_nouns: 'Cube' must be a lowercase word outside the synonym table"),
+        ("object_nouns", ["red"], "object_nouns: 'red' must be a lowercase word"),
     ],
 )
 def test_a_bad_field_is_named(path, value, message):

@@ -31,6 +31,26 @@ def test_act_returns_a_trajectory_from_the_initial_posture(model):
     assert a.grounding[0].nearest == "push" and a.grounding[0].similarity == pytest.approx(1.0, abs=1e-5)
 
 
+@pytest.mark.parametrize(
+    "text, ignored",
+    [
+        ("please push the red cube fast", ("please", "the", "cube")),
+        ("Fast, push red!", ()),
+        ("red fast push", ()),
+        ("PUSH the Red one FAST.", ("the", "one")),
+    ],
+)
+def test_a_command_is_read_by_meaning_in_any_order_and_phrasing(model, text, ignored):
+    a = model.act(text)
+    assert a.words == ("push", "red", "fast") and a.ignored == ignored
+    assert [(g.part_of_speech, g.group) for g in a.grounding] == [
+        ("verb", "push"),
+        ("adjective", "red"),
+        ("adverb", "fast"),
+    ]
+    np.testing.assert_array_equal(a.joints, model.act("push red fast").joints)
+
+
 def test_unseen_words_are_grounded_on_trained_words(model):
     grounding = model.ground("shove reddish speedily")  # fold 2 held these out
     trained = set(model.manifest.trained_words)
@@ -55,9 +75,10 @@ def test_threads_give_the_serial_results(model):
 @pytest.mark.parametrize(
     "text, scene, error, message",
     [
-        ("", ("red", "yellow"), ValueError, "a command has 3 words"),
+        ("", ("red", "yellow"), ValueError, "'' gives no verb and no adjective and no adverb"),
         (5, ("red", "yellow"), TypeError, "text must be a str"),
-        ("push red", ("red", "yellow"), ValueError, "a command has 3 words .* got 2"),
+        ("the the the!", ("red", "yellow"), ValueError, "gives no verb .* Read: no word that carries meaning"),
+        ("push red", ("red", "yellow"), ValueError, "'push red' gives no adverb. Read: 'push' -> verb push"),
         ("push zzqx fast", ("red", "yellow"), ValueError, "no embedding for 'zzqx'"),
         (
             "push green fast",
@@ -80,19 +101,13 @@ def test_threads_give_the_serial_results(model):
             "10 image features finite in float32, got shape .10,. with non-finite",
         ),
         (
-            "push fast green",
+            "push red fast quickly",
             ("green", "red"),
             ValueError,
-            "'fast' is in the adjective slot but reads as the adverb 'fast': a command is verb adjective adverb",
+            "gives 2 words for the adverb .'fast' and 'quickly'.; it needs one",
         ),
-        ("red push fast", ("green", "red"), ValueError, "'red' is in the verb slot but reads as the adjective 'red'"),
-        ("push red pull", ("green", "red"), ValueError, "'pull' is in the adverb slot but reads as the verb 'pull'"),
-        (
-            "push red yellow",
-            ("yellow", "red"),
-            ValueError,
-            "'yellow' is in the adverb slot but reads as the adjective 'yellow'",
-        ),
+        ("push pull red fast", ("green", "red"), ValueError, "gives 2 words for the verb .'push' and 'pull'."),
+        ("push red yellow fast", ("yellow", "red"), ValueError, "gives 2 words for the adjective"),
     ],
 )
 def test_bad_commands(model, text, scene, error, message):

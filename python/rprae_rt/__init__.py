@@ -11,6 +11,7 @@
 
 from rprae_rt import dtw, trajectory
 from rprae_rt.default import DEFAULT_BUNDLE, act, describe
-from rprae_rt.model import Action, Grounding, Model, load
+from rprae_rt.model import Action, Model, load
+from rprae_rt.reading import Grounding
 
 __all__ = ["DEFAULT_BUNDLE", "Action", "Grounding", "Model", "act", "describe", "dtw", "load", "trajectory"]

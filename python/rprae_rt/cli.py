@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import sys
 import time
@@ -68,28 +69,42 @@ def _act(args: argparse.Namespace) -> int:
     if args.plot:
         _check_plot_path(args.plot)
     action = act(args.text, scene=args.scene, bundle=args.bundle)
+    moves = _arm_motion(action.joints)
     if args.json:
         print(
             json.dumps(
                 {
                     "words": action.words,
+                    "ignored": action.ignored,
+                    "grounding": [dataclasses.asdict(g) for g in action.grounding],
                     "steps": action.steps,
-                    "grounding": [
-                        {"word": g.word, "nearest": g.nearest, "similarity": g.similarity} for g in action.grounding
-                    ],
+                    "arm_motion": moves,
                     "joints": action.joints.tolist(),
                 }
             )
         )
     else:
-        print(f"{' '.join(action.words)!r} in scene ({args.scene[0]}, {args.scene[1]}): {action.steps} steps")
+        print(f"{args.text!r} in scene ({args.scene[0]}, {args.scene[1]}) reads as {' '.join(action.words)!r}")
         for g in action.grounding:
-            print(f"  {g.word:>12} -> {g.nearest:<10} (cosine {g.similarity:.3f})")
+            print(f"  {g.why()}")
+        if action.ignored:
+            print(f"  ignored: {', '.join(action.ignored)}")
+        motion = ", ".join(f"{arm} arm {m:.2f}" for arm, m in moves.items())
+        print(f"{action.steps} steps; largest change of a joint from the initial posture: {motion}")
         np.set_printoptions(precision=3, suppress=True, linewidth=120)
         print(action.joints)
     if args.plot:
         _plot(action.joints, f"{' '.join(action.words)} ({action.steps} steps)", args.plot)
     return 0
+
+
+def _arm_motion(joints: np.ndarray) -> dict[str, float]:
+    """Each arm's largest joint change from row 0, normalized units (a recording moves one arm; the other stays
+    within 0.02)."""
+    from rprae_rt.nao import ARM_COLUMNS
+
+    change = np.abs(joints - joints[0]).max(axis=0)
+    return {arm: float(change[columns].max()) for arm, columns in ARM_COLUMNS.items()}
 
 
 def _check_plot_path(path: str) -> None:

@@ -14,6 +14,7 @@ from typing import Any
 FORMAT_VERSION = 2
 N_JOINTS = 10  # NAO: both arms' joint angles, also the length of an image feature vector
 _SHA256 = re.compile(r"[0-9a-f]{64}")
+_OPTIONAL = ("object_nouns", "training", "evaluation")  # absent from older bundles of this format
 
 
 class ManifestError(ValueError):
@@ -37,6 +38,7 @@ class Manifest:
     stop_threshold: float  # probability in (0, 1)
     scenes: dict[str, list[float]]  # "left,right" -> 10 image features
     initial_posture: list[float]  # (10,) normalized joint angles
+    object_nouns: list[str] = field(default_factory=list)  # what a command may call the object; ignored in reading
     training: dict[str, Any] = field(default_factory=dict)
     evaluation: dict[str, Any] = field(default_factory=dict)
 
@@ -64,7 +66,7 @@ class Manifest:
             raise ManifestError(
                 f"unknown bundle format version {version!r}; this rprae_rt reads version {FORMAT_VERSION}"
             )
-        missing = [k for k in cls.__dataclass_fields__ if k not in d and k not in ("training", "evaluation")]
+        missing = [k for k in cls.__dataclass_fields__ if k not in d and k not in _OPTIONAL]
         if missing:
             raise ManifestError(f"missing {', '.join(missing)}")
         m = cls(
@@ -83,6 +85,7 @@ class Manifest:
             stop_threshold=_probability(d, "stop_threshold"),
             scenes=_mapping(d, "scenes", _string, lambda v, n: _floats({n: v}, n, N_JOINTS)),
             initial_posture=_floats(d, "initial_posture", N_JOINTS),
+            object_nouns=_strings(d, "object_nouns", unique=True, empty=True) if "object_nouns" in d else [],
             training=_mapping(d, "training", _string, lambda v, n: v) if "training" in d else {},
             evaluation=_mapping(d, "evaluation", _string, lambda v, n: v) if "evaluation" in d else {},
         )
@@ -109,6 +112,9 @@ class Manifest:
                 raise ManifestError(
                     f"scenes: key {key!r} must be 'left,right' with two of the colors {', '.join(self.colors)}"
                 )
+        for w in self.object_nouns:
+            if w != w.lower() or w in self.groups:
+                raise ManifestError(f"object_nouns: {w!r} must be a lowercase word outside the synonym table")
         if "manifest.json" in self.files:
             raise ManifestError("files must not list manifest.json itself")
         if not self.embedding_dim:
@@ -135,10 +141,10 @@ def _string(v: Any, name: str) -> str:
     return v
 
 
-def _strings(d: dict[str, Any], name: str, *, unique: bool) -> list[str]:
+def _strings(d: dict[str, Any], name: str, *, unique: bool, empty: bool = False) -> list[str]:
     v = d[name]
-    if not isinstance(v, list) or not v:
-        raise ManifestError(f"{name} must be a non-empty list of strings, got {_short(v)}")
+    if not isinstance(v, list) or not (v or empty):
+        raise ManifestError(f"{name} must be a {'' if empty else 'non-empty '}list of strings, got {_short(v)}")
     out = [_string(s, f"{name}[{k}]") for k, s in enumerate(v)]
     if unique and len(set(out)) != len(out):
         dup = next(s for s in out if out.count(s) > 1)

@@ -13,26 +13,21 @@ from typing import Any
 
 import numpy as np
 
-from rprae_rt import _arrays
+from rprae_rt import _arrays, reading
 from rprae_rt.bundle import GRAPHS, Bundle, read
 from rprae_rt.manifest import N_JOINTS
+from rprae_rt.reading import Grounding
 
 Scene = tuple[str, str] | Any
-
-
-@dataclass(frozen=True)
-class Grounding:
-    word: str
-    nearest: str  # the nearest word the model was trained on, after retrofitting
-    similarity: float  # cosine
 
 
 @dataclass(frozen=True)
 class Action:
     joints: np.ndarray  # (T, 10) float32, normalized units; row 0 is the initial posture
     steps: int  # T
-    words: tuple[str, ...]
-    grounding: tuple[Grounding, ...]
+    words: tuple[str, ...]  # the word of each part of speech, in the bundle's command order
+    grounding: tuple[Grounding, ...]  # how each of `words` was read
+    ignored: tuple[str, ...] = ()  # the command's function words and object nouns
 
 
 class Model:
@@ -57,7 +52,8 @@ class Model:
         self._slots = list(m.parts_of_speech)
         self._reads_as = {w: (g, m.part_of_speech(g)) for w, g in m.groups.items()}  # word -> (group, part of speech)
         trained = self._retrofit(np.stack([self._vector(w) for w in self._trained]))
-        self._trained_unit = trained / np.linalg.norm(trained, axis=1, keepdims=True)
+        self._centre = trained.mean(axis=0)  # the direction every retrofitted word shares
+        self._trained_unit = _unit(trained - self._centre)
 
     @property
     def scenes(self) -> list[tuple[str, str]]:
@@ -87,60 +83,50 @@ class Model:
             )
         return v
 
-    def _words(self, text: Any) -> list[str]:
+    def _read(self, text: Any) -> tuple[list[str], list[str]]:
+        """`text` -> (its words that carry meaning, in order; the ones ignored)."""
         if not isinstance(text, str):
             raise TypeError(f"text must be a str, got {type(text).__name__}")
-        words = text.lower().split()
-        slots = " ".join(self.manifest.parts_of_speech)
-        if len(words) != self.manifest.words_per_command:
-            raise ValueError(
-                f"a command has {self.manifest.words_per_command} words ({slots}), got {len(words)}: {text!r}"
-            )
-        unknown = [w for w in words if w not in self._index]
+        kept, ignored = reading.content(reading.words(text), self.manifest.object_nouns)
+        unknown = [w for w in kept if w not in self._index]
         if unknown:
             raise ValueError(f"no embedding for {', '.join(repr(w) for w in unknown)} in this bundle's vocabulary")
-        return words
+        return kept, ignored
 
     def ground(self, text: str) -> tuple[Grounding, ...]:
-        """Each word of `text` with its nearest trained word after retrofitting; nothing
-        is checked beyond the vocabulary."""
-        words = self._words(text)
+        """How each word of `text` that carries meaning reads (its group, nearest trained word after
+        retrofitting, similarity), in the order given; nothing is checked beyond the vocabulary."""
+        words, _ = self._read(text)
+        if not words:
+            return ()
         return self._ground(words, self._retrofit(np.stack([self._vector(w) for w in words])))
 
     def _ground(self, words: list[str], embedded: np.ndarray) -> tuple[Grounding, ...]:
-        unit = embedded / np.linalg.norm(embedded, axis=1, keepdims=True)
-        sims = unit @ self._trained_unit.T
-        return tuple(Grounding(w, self._trained[int(s.argmax())], float(s.max())) for w, s in zip(words, sims))
+        sims = _unit(embedded - self._centre) @ self._trained_unit.T
+        out = []
+        for w, s in zip(words, sims):
+            nearest = self._trained[int(s.argmax())]
+            group, pos = self._reads_as.get(w) or self._reads_as[nearest]
+            out.append(Grounding(w, group, pos, nearest, float(s.max()), w in self._reads_as))
+        return tuple(out)
 
     def act(self, text: str, scene: Scene = ("red", "yellow")) -> Action:
-        """`text` like "push red fast" -> the trajectory the model generates in `scene`."""
-        words = self._words(text)
+        """A command like "push red fast" or "please slide the yellow cube slowly" -> the trajectory
+        the model generates in `scene`. Words are read by meaning in any order (rprae_rt.reading)."""
         image = self._image(scene)
-        embedded = self._retrofit(np.stack([self._bos, *[self._vector(w) for w in words]]))
+        words, ignored = self._read(text)
+        embedded = self._retrofit(np.stack([self._bos, *[self._vector(w) for w in words]]))  # row by row
         grounding = self._ground(words, embedded[1:])
-        groups = self._check_roles(grounding)
+        roles = reading.assign(grounding, self._slots, text)
         if isinstance(scene, tuple) and isinstance(scene[0], str):
-            color = next(g for g in groups if g in self.manifest.colors)
-            if color not in scene:
-                word = words[groups.index(color)]
-                raise ValueError(f"{word!r} reads as {color}, which is not in the scene ({scene[0]}, {scene[1]})")
-        joints = self._generate(embedded[None], image[None], self._start[None])[0]
-        return Action(joints, len(joints), tuple(words), grounding)
-
-    def _check_roles(self, grounding: tuple[Grounding, ...]) -> list[str]:
-        """The group each word reads as (Table I's, else its nearest trained word's);
-        each must be of its slot's part of speech."""
-        groups = []
-        for g, slot in zip(grounding, self._slots):
-            group, pos = self._reads_as.get(g.word) or self._reads_as[g.nearest]
-            if pos != slot:
-                how = "" if g.word in self._reads_as else f" (its nearest trained word is {g.nearest!r})"
+            color = next(g for g in roles if g.group in self.manifest.colors)
+            if color.group not in scene:
                 raise ValueError(
-                    f"{g.word!r} is in the {slot} slot but reads as the {pos} {group!r}{how}: a command "
-                    f"is {' '.join(self._slots)}"
+                    f"{color.word!r} reads as {color.group}, which is not in the scene ({scene[0]}, {scene[1]})"
                 )
-            groups.append(group)
-        return groups
+        rows = [0, *[1 + grounding.index(g) for g in roles]]
+        joints = self._generate(embedded[rows][None], image[None], self._start[None])[0]
+        return Action(joints, len(joints), tuple(g.word for g in roles), roles, tuple(ignored))
 
     def act_batch(self, commands: Sequence[Sequence[str]], images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
         """B commands (3 known words each), initial images (B, 10), initial postures (B, 10) ->
@@ -208,6 +194,11 @@ class Model:
             "action_encoder.onnx", joints=padded, image=np.asarray(images, np.float32), lengths=lengths
         )[0]
         return z
+
+
+def _unit(x: np.ndarray) -> np.ndarray:
+    unit: np.ndarray = x / np.maximum(np.linalg.norm(x, axis=-1, keepdims=True), 1e-12)
+    return unit
 
 
 def _scene_key(key: str) -> tuple[str, str]:

@@ -28,6 +28,11 @@ COLORS = ("red", "green", "yellow")
 SPEEDS = ("slowly", "fast")
 BOS_EOS = "<BOS/EOS>"
 LANGUAGE_COLUMNS = VERBS + COLORS + SPEEDS + (BOS_EOS,)  # the one-hot columns of the language files
+ARM_COLUMNS = {"left": slice(0, 5), "right": slice(5, 10)}  # the joints of each arm in a (T, 10) trajectory
+
+# What a command may call the object acted on (the cubes); read as no part of speech.
+OBJECT_NOUNS = ("cube", "cubes", "block", "blocks", "box", "object", "objects", "thing")
+
 # Cube arrangement b = (pattern % 36) // 6: (left cube, right cube).
 ARRANGEMENTS = (
     ("red", "yellow"),

@@ -247,6 +247,7 @@ def export_bundle(
         stop_threshold=model.cfg.stop_threshold,
         scenes=scenes,
         initial_posture=posture,
+        object_nouns=list(nao.OBJECT_NOUNS),
         training=meta.run_record(),
         evaluation={},  # add_evaluation fills it
     )

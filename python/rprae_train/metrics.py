@@ -24,7 +24,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from rprae_rt import dtw
-from rprae_rt.nao import Recording, movement
+from rprae_rt.nao import ARM_COLUMNS, Recording, movement
 from rprae_train.synonyms import BOS_EOS, SPEEDS, VERBS, group_of
 
 SPEED_THRESHOLD = 30  # steps
@@ -56,9 +56,6 @@ def proxy_achieved(nearest_pattern: int, steps: int, verb: str, arm: str, speed:
     if verb not in VERBS:
         raise ValueError(f"verb must be one of {VERBS}, got {verb!r}")
     return movement(nearest_pattern)[:2] == (verb, arm) and speed_success(steps, speed)
-
-
-ARM_COLUMNS = {"left": slice(0, 5), "right": slice(5, 10)}
 
 
 def still_arm_motion(joints: np.ndarray, arm: str) -> float:

@@ -1,0 +1,70 @@
+"""How a free-form command is read: its words, the ones ignored, and which word gives each part of speech.
+
+"please push the red cube slowly" and "Slowly slide the yellow one!" are read by
+what each word means (the part of speech of the group it grounds in), in any
+order; English function words and the bundle's object nouns are ignored, case
+and punctuation do not matter. A command gives exactly one word of each part of
+speech, or it is refused with a message that says how each word was read.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+_WORD = re.compile(r"[^\W\d_]+(?:['’-][^\W\d_]+)*")
+
+
+def _function_words() -> frozenset[str]:
+    lines = (Path(__file__).with_name("function_words.txt")).read_text().splitlines()
+    return frozenset(w for w in lines if w and not w.startswith("#"))
+
+
+FUNCTION_WORDS = _function_words()
+
+
+@dataclass(frozen=True)
+class Grounding:
+    word: str
+    group: str  # the synonym group the word reads as
+    part_of_speech: str  # the group's
+    nearest: str  # the nearest word the model was trained on, after retrofitting
+    similarity: float  # cosine to `nearest` once the trained words' mean is removed, in [-1, 1]
+    in_table: bool  # the word is one of the bundle's synonym-table words: its group is the table's
+
+    def why(self) -> str:
+        """How the word was read, e.g. "'crimson' -> red (nearest trained word 'scarlet', similarity 0.62)"."""
+        how = "a word of the synonym table" if self.in_table else f"nearest trained word {self.nearest!r}"
+        return f"{self.word!r} -> {self.part_of_speech} {self.group} ({how}, similarity {self.similarity:.2f})"
+
+
+def words(text: str) -> list[str]:
+    """`text` lowercased and split into words; punctuation, digits and symbols are dropped."""
+    return _WORD.findall(text.lower())
+
+
+def content(tokens: Iterable[str], object_nouns: Iterable[str]) -> tuple[list[str], list[str]]:
+    """`tokens` -> (the words that carry the command, the function words and object nouns ignored)."""
+    ignore = FUNCTION_WORDS | set(object_nouns)
+    kept: list[str] = []
+    ignored: list[str] = []
+    for w in tokens:
+        (ignored if w in ignore else kept).append(w)
+    return kept, ignored
+
+
+def assign(grounding: Sequence[Grounding], parts_of_speech: Sequence[str], text: str) -> tuple[Grounding, ...]:
+    """The word of each part of speech, in `parts_of_speech` order; ValueError, saying how every word
+    was read, when a part of speech has no word or several."""
+    by_part = {p: [g for g in grounding if g.part_of_speech == p] for p in parts_of_speech}
+    read = "; ".join(g.why() for g in grounding) or "no word that carries meaning"
+    for part, found in by_part.items():
+        if len(found) > 1:
+            said = ", ".join(repr(g.word) for g in found[:-1]) + f" and {found[-1].word!r}"
+            raise ValueError(f"{text!r} gives {len(found)} words for the {part} ({said}); it needs one. Read: {read}")
+    missing = [p for p, found in by_part.items() if not found]
+    if missing:
+        raise ValueError(f"{text!r} gives no {' and no '.join(missing)}. Read: {read}")
+    return tuple(by_part[p][0] for p in parts_of_speech)

@@ -1,0 +1,66 @@
+"""rprae_rt.reading: a command's words are read by meaning, in any order and phrasing, or refused saying how."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from rprae_rt import nao, reading
+from rprae_rt.reading import FUNCTION_WORDS, Grounding
+
+THESAURUS = json.loads((Path(__file__).parent / "data" / "thesaurus.json").read_text())["groups"]
+PARTS = ("verb", "adjective", "adverb")
+
+
+def g(word: str, group: str, part: str, *, in_table: bool = True) -> Grounding:
+    return Grounding(word, group, part, group if in_table else "tug", 1.0 if in_table else 0.41, in_table)
+
+
+@pytest.mark.parametrize(
+    "text, words",
+    [
+        ("Push red fast!", ["push", "red", "fast"]),
+        ("  please, PUSH the red cube... slowly?", ["please", "push", "the", "red", "cube", "slowly"]),
+        ("don't push 3 cubes", ["don't", "push", "cubes"]),
+        ("yellow-green  \t one", ["yellow-green", "one"]),
+        ("", []),
+        ("!!! 42", []),
+    ],
+)
+def test_words_are_lowercased_without_punctuation_or_digits(text, words):
+    assert reading.words(text) == words
+
+
+def test_function_words_and_object_nouns_are_ignored_in_order():
+    kept, ignored = reading.content(["please", "push", "the", "red", "cube", "fast"], nao.OBJECT_NOUNS)
+    assert kept == ["push", "red", "fast"] and ignored == ["please", "the", "cube"]
+    assert reading.content(["push", "cube"], []) == (["push", "cube"], [])  # the nouns are the bundle's
+
+
+def test_no_word_of_a_synonym_group_is_a_function_word():
+    from rprae_train.synonyms import WORDS
+
+    thesaurus = [w for ws in THESAURUS.values() for w in ws]
+    assert {"the", "a", "please", "one", "and"} <= FUNCTION_WORDS
+    assert not FUNCTION_WORDS & {*WORDS, *thesaurus, *nao.OBJECT_NOUNS}
+
+
+def test_each_part_of_speech_is_filled_by_its_word_whatever_the_order():
+    said = [g("fast", "fast", "adverb"), g("shove", "push", "verb"), g("red", "red", "adjective")]
+    assert [x.word for x in reading.assign(said, PARTS, "fast shove red")] == ["shove", "red", "fast"]
+
+
+def test_a_missing_or_doubled_part_of_speech_is_refused_saying_how_each_word_read():
+    with pytest.raises(ValueError, match=r"'push red' gives no adverb. Read: 'push' -> verb push \(a word of the "):
+        reading.assign([g("push", "push", "verb"), g("red", "red", "adjective")], PARTS, "push red")
+    doubled = [g("push", "push", "verb"), g("red", "red", "adjective"), g("maroon", "fast", "adverb", in_table=False)]
+    with pytest.raises(
+        ValueError,
+        match=r"gives 2 words for the adverb \('fast' and 'maroon'\).*'maroon' -> adverb fast \(nearest "
+        r"trained word 'tug', similarity 0.41\)",
+    ):
+        reading.assign([*doubled, g("fast", "fast", "adverb")][::-1], PARTS, "fast maroon red push")
+    with pytest.raises(ValueError, match="gives no verb and no adjective and no adverb. Read: no word that carries"):
+        reading.assign([], PARTS, "the the the")
