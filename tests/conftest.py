@@ -66,3 +66,14 @@ def tiny_bundle(nao_data, tmp_path_factory) -> tuple[Path, Path]:
     checkpoint.save(ckpt, t.state())
     export.export_bundle(ckpt, emb, sequences, root / "bundle", n_frequent=300)
     return ckpt, root / "bundle"
+
+
+@pytest.fixture(scope="session")
+def reproduction(nao_data, tmp_path_factory) -> Path:
+    """The out folder of a tiny reproduction (reproductions.tiny_reproduction) by the process pool, 2 jobs."""
+    from reproductions import tiny_reproduction
+    from rprae_rt import cli
+
+    out = tmp_path_factory.mktemp("reproduction")
+    assert cli.main(tiny_reproduction(nao_data, out, jobs=2)) == 0
+    return out

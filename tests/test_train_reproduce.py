@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from reproductions import tiny_reproduction
 from rprae_rt import cli
 from rprae_train import plan
 
@@ -28,34 +29,6 @@ SECTIONS = (
     "## Figures",
     "## Runs",
 )
-
-
-def tiny_reproduction(data: Path, out: Path, jobs: int) -> list[str]:
-    """`rprae reproduce` arguments: the tiny preset on fold 4 with GloVe (rPRAE, PRAE and the ablation)."""
-    return [
-        "reproduce",
-        "--data",
-        str(data),
-        "--out",
-        str(out),
-        "--preset",
-        "tiny",
-        "--folds",
-        "4",
-        "--embeddings",
-        "glove-6b-50d",
-        "--jobs",
-        str(jobs),
-        "--quiet",
-    ]
-
-
-@pytest.fixture(scope="module")
-def reproduction(nao_data, tmp_path_factory) -> Path:
-    out = tmp_path_factory.mktemp("reproduction")
-    args = tiny_reproduction(nao_data, out, jobs=2)
-    assert cli.main(args) == 0
-    return out
 
 
 def test_report_has_every_table_figure_and_run(reproduction):
@@ -175,7 +148,7 @@ def test_a_folder_of_evaluations_alone_continues_the_reproduction(reproduction, 
 
 
 def test_an_evaluation_trained_under_another_recipe_is_refused(reproduction, nao_data, tmp_path):
-    from rprae_train import reproduce
+    from rprae_train import runs
 
     spec = plan.RunSpec("prae", "alternate", "glove-6b-50d", 4)
     evaluation = json.loads((reproduction / "runs" / spec.name / "evaluation.json").read_text())
@@ -186,7 +159,7 @@ def test_an_evaluation_trained_under_another_recipe_is_refused(reproduction, nao
     with pytest.raises(
         ValueError, match=r"trained under another recipe \(train_config.iterations 10, this plan's 20\)"
     ):
-        reproduce.execute(spec, plan.Settings(nao_data, tmp_path, "tiny"))
+        runs.execute(spec, plan.Settings(nao_data, tmp_path, "tiny"))
 
 
 def test_a_worker_ends_when_the_reproduction_that_started_it_is_killed(tmp_path):

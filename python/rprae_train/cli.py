@@ -197,8 +197,22 @@ def register_reproduce(sub: Any) -> None:
     )
     p.add_argument("--preset", default="cpu", help="paper, cpu (default), cpu-noise or tiny")
     p.add_argument("--folds", default="1,2,3,4,5", help="comma-separated folds (default all five)")
-    p.add_argument("--jobs", type=positive, help="training processes at a time (default: the number of CPUs)")
+    p.add_argument(
+        "--jobs",
+        type=positive,
+        help="training processes at a time (default: the number of CPUs); with --backend ray and no "
+        "--address, the CPUs of the Ray started here",
+    )
     p.add_argument("--device", default="cpu", help="where the runs train: cpu (default), cuda or cuda:N")
+    p.add_argument(
+        "--backend",
+        default="processes",
+        help="processes (default: this machine) or ray (every run a Ray task; pip install 'rprae[cluster]')",
+    )
+    p.add_argument(
+        "--address",
+        help="with --backend ray: the cluster to run on (auto, or HOST:PORT of its head); default: a Ray started here",
+    )
     p.add_argument(
         "--embeddings",
         default="glove-6b-50d,minilm-l6-v2-pca50",
@@ -244,12 +258,22 @@ def reproduce_command(args: argparse.Namespace) -> int:
         raise ValueError(f"--seeds names a seed twice: {args.seeds!r}")
     if Path(args.report).name != args.report or not args.report.endswith(".md"):
         raise ValueError(f"--report is a file name (NAME.md) inside --out, got {args.report!r}")
+    backend = reproduce.Backend(args.backend, args.address)
+    if backend.name == "ray":
+        _needs_ray()
     runs = plan.plan(embeddings, folds, ablation, seeds)
     jobs = args.jobs or min(os.cpu_count() or 1, len(runs))
     train.device(args.device)  # refused here, not in every worker
     settings = plan.Settings(find_root(args.data), Path(args.out), args.preset, args.report, args.device)
-    print(f"report: {reproduce.reproduce(settings, runs, jobs, progress=not args.quiet)}")
+    print(f"report: {reproduce.reproduce(settings, runs, jobs, progress=not args.quiet, backend=backend)}")
     return 0
+
+
+def _needs_ray() -> None:
+    try:
+        import ray  # noqa: F401
+    except ImportError:
+        raise ValueError("--backend ray needs Ray: pip install 'rprae[cluster]'") from None
 
 
 def register_export(sub: Any) -> None:

@@ -33,7 +33,7 @@ def draw(settings: Settings, runs: Sequence[RunSpec], recordings: list[Recording
     """Figures for the first fold of the plan with its first embeddings; {} when that fold has no rPRAE run.
 
     A figure whose checkpoints are not here (a folder that keeps only the runs' evaluations) is the one
-    already drawn in the figures folder, if any: run names are unique per recipe (reproduce.same_recipe)."""
+    already drawn in the figures folder, if any: run names are unique per recipe (runs.same_recipe)."""
     import matplotlib
 
     matplotlib.use("Agg")

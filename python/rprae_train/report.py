@@ -34,6 +34,7 @@ class Context:
     jobs: int
     seconds: float  # wall time of the invocation that wrote the report
     distances: dict[str, float]  # metrics.recording_distances of the data
+    backend: str = ""  # the arguments that chose where the runs trained (reproduce.Backend.arguments)
 
 
 def render(ctx: Context) -> str:
@@ -181,8 +182,7 @@ def _header(ctx: Context) -> str:
             "",
             f"- Preset `{s.preset}`: model {preset.model.to_dict()}; training {preset.train.to_dict()} "
             "(PRAE: the same without the retrofit layer; the ablation: schedule `joint`).",
-            f"- Seeds {sorted({r.seed for r in ctx.runs})}; folds {folds}; {len(ctx.runs)} "
-            f"runs, {ctx.jobs} single-threaded processes at a time.",
+            f"- Seeds {sorted({r.seed for r in ctx.runs})}; folds {folds}; {len(ctx.runs)} runs, {_where(ctx)}.",
             f"- Training time, summed over runs (each run's iterations): {train_total / 60:.1f} "
             f"min; wall time of the invocation that wrote this report: {ctx.seconds / 60:.1f} "
             "min (a resumed reproduction counts only its own part).",
@@ -191,6 +191,14 @@ def _header(ctx: Context) -> str:
             f"- Every cell is the mean ± sample standard deviation over the runs of its model: {_over(ctx)}.",
         ]
     )
+
+
+def _where(ctx: Context) -> str:
+    if not ctx.backend:
+        return f"{ctx.jobs} single-threaded processes at a time"
+    if "--address" in ctx.backend:
+        return "each a Ray task on the cluster (`" + ctx.backend.strip() + "`)"
+    return f"each a Ray task on a Ray started with {ctx.jobs} CPUs"
 
 
 def _over(ctx: Context) -> str:
@@ -222,6 +230,7 @@ def _command(ctx: Context) -> str:
     return (
         f"rprae reproduce --data {s.data} --out {s.out} --preset {s.preset} --folds {folds} "
         f"--embeddings {embeddings} --ablation {ablation} --seeds {seeds} --jobs {ctx.jobs}{device}{report}"
+        f"{ctx.backend}"
     )
 
 
@@ -594,6 +603,11 @@ def _grounding(ctx: Context) -> str:
     )
 
 
+def _mean(ctx: Context, label: str, e: str, pick: Pick) -> float:
+    """The mean over the runs of one model and embeddings (NaN when none has the value)."""
+    return _stats(_values(ctx, label, e, pick))[0]
+
+
 def _targets(ctx: Context) -> str:
     """The action-fidelity issue's targets, judged on rPRAE's means over folds (and seeds) for each embeddings."""
     t = paper.tables()
@@ -601,7 +615,7 @@ def _targets(ctx: Context) -> str:
     for e in dict.fromkeys(r.embeddings for r in ctx.runs if r.label == "rprae"):
 
         def mean(pick: Pick, label: str = "rprae", e: str = e) -> float:
-            return _stats(_values(ctx, label, e, pick))[0]
+            return _mean(ctx, label, e, pick)
 
         re = {k: mean(at("reenact", k)) for k in ("movement", "speed", "dtw")}
         ok = re["movement"] >= 0.995 and re["speed"] >= 1.0 and re["dtw"] <= 3.0
@@ -695,7 +709,7 @@ def _consistency(ctx: Context) -> str:
     ours = []
     for e in dict.fromkeys(r.embeddings for r in ctx.runs if r.label == "rprae"):
         test, right, proxy = (
-            _stats(_values(ctx, "rprae", e, at("summary", split, k, "0")))[0]
+            _mean(ctx, "rprae", e, at("summary", split, k, "0"))
             for split, k in (("test", "dtw"), ("train", "dtw"), ("test", "proxy"))
         )
         if test == test:

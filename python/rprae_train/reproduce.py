@@ -1,90 +1,27 @@
 """`rprae reproduce`: every run of a plan (rprae_train.plan) trained in parallel processes, evaluated, reported.
 
-A run whose evaluation exists is done; any other is resumed from its
-checkpoint, so an interrupted reproduction continues where it stopped. An
-evaluation is the whole of a finished run that a report needs: a folder that
-keeps only the evaluation files (docs/reproduction/runs/ in the repository)
-continues a reproduction on another machine, and an evaluation written under
-another recipe (model or training config) is refused, not mixed in. Runs
-are single-threaded processes, `jobs` at a time: one process per core runs
+Each run is rprae_train.runs.execute: a run whose evaluation exists is done,
+any other is resumed from its checkpoint, so an interrupted reproduction
+continues where it stopped. Runs are single-threaded processes, `jobs` at a time: one process per core runs
 each at full speed (docs/benchmarks.md), which beats one process on several
 threads.
 """
 
 from __future__ import annotations
 
-import json
 import multiprocessing
 import os
 import threading
 import time
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 from rprae_rt._files import write_text
-from rprae_train import figures, report, results
-from rprae_train.plan import EVALUATION, LOG, RunSpec, Settings, iterations, train_seconds
+from rprae_train import figures, report
+from rprae_train.plan import LOG, RunSpec, Settings, iterations
 from rprae_train.results import RunResult
-
-
-def execute(spec: RunSpec, settings: Settings) -> RunResult:
-    """Train (or resume) one run and evaluate it; returns its evaluation, also written to evaluation.json."""
-    from rprae_rt import nao
-    from rprae_train import config, embeddings, evaluate, train
-
-    folder = settings.folder(spec)
-    done = folder / EVALUATION
-    if done.is_file():
-        return same_recipe(results.check(json.loads(done.read_text()), str(done)), spec, settings, str(done))
-    sequences = nao.load(settings.data)
-    emb = embeddings.load(spec.embeddings)
-    preset = config.preset(settings.preset, model=spec.model, embed_dim=emb.dim, schedule=spec.schedule)
-    ckpt = train.train(
-        train.Run(spec.model, preset, spec.fold, spec.seed, emb, device=settings.device),
-        sequences,
-        folder,
-        resume=True,
-        progress=False,
-    )
-    result: RunResult = {
-        **evaluate.checkpoint_report(ckpt, sequences),
-        "name": spec.name,
-        "label": spec.label,
-        "train_seconds": train_seconds(folder / LOG),
-    }
-    write_text(done, json.dumps(result, indent=1))
-    return result
-
-
-def same_recipe(result: RunResult, spec: RunSpec, settings: Settings, source: str) -> RunResult:
-    """`result` when it was trained as `spec` under `settings.preset` would be; else ValueError naming what differs."""
-    from rprae_train import config
-
-    run = result["run"]
-    want = config.preset(
-        settings.preset, model=spec.model, embed_dim=run["model_config"]["embed_dim"], schedule=spec.schedule
-    )
-    pairs = [
-        ("preset", run["preset"], want.name),
-        *_differences(
-            "model_config", config.ModelConfig.from_dict(run["model_config"]).to_dict(), want.model.to_dict()
-        ),
-        *_differences(
-            "train_config", config.TrainConfig.from_dict(run["train_config"]).to_dict(), want.train.to_dict()
-        ),
-    ]
-    differ = [f"{name} {got!r}, this plan's {wanted!r}" for name, got, wanted in pairs if got != wanted]
-    if differ:
-        raise ValueError(
-            f"{source} was trained under another recipe ({'; '.join(differ)}): delete its run folder to train it "
-            "again, or reproduce into another --out"
-        )
-    return result
-
-
-def _differences(part: str, got: dict[str, Any], wanted: dict[str, Any]) -> list[tuple[str, Any, Any]]:
-    return [(f"{part}.{k}", got.get(k), v) for k, v in wanted.items()]
+from rprae_train.runs import execute
 
 
 def exit_with_parent() -> None:
@@ -150,17 +87,45 @@ def run_all(runs: list[RunSpec], settings: Settings, jobs: int, *, progress: boo
     return done
 
 
-def reproduce(settings: Settings, runs: list[RunSpec], jobs: int, *, progress: bool = True) -> Path:
+@dataclass(frozen=True)
+class Backend:
+    """Where the runs train: "processes" (this machine, `jobs` at a time) or "ray" (tasks on the cluster at
+    `address`, or on a Ray started here with `jobs` CPUs when it is None; rprae_train.cluster)."""
+
+    name: str = "processes"
+    address: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.name not in ("processes", "ray"):
+            raise ValueError(f"--backend is processes or ray, got {self.name!r}")
+        if self.address is not None and self.name != "ray":
+            raise ValueError("--address is the Ray cluster to run on: it needs --backend ray")
+
+    def arguments(self) -> str:
+        """What `rprae reproduce` is given to choose this backend."""
+        if self.name == "processes":
+            return ""
+        return " --backend ray" + (f" --address {self.address}" if self.address else "")
+
+
+def reproduce(
+    settings: Settings, runs: list[RunSpec], jobs: int, *, progress: bool = True, backend: Backend = Backend()
+) -> Path:
     """Train and evaluate every run, draw the figures, write OUT/report.md; returns its path."""
     from rprae_rt import nao
-    from rprae_train import metrics
+    from rprae_train import cluster, metrics
 
     start = time.perf_counter()
-    done = run_all(runs, settings, jobs, progress=progress)
     recordings = nao.load(settings.data)
+    if backend.name == "ray":
+        done = cluster.run_all(runs, settings, recordings, backend.address, jobs, progress=progress)
+    else:
+        done = run_all(runs, settings, jobs, progress=progress)
     figure_paths = figures.draw(settings, runs, recordings)
     distances = metrics.recording_distances(recordings)
-    context = report.Context(settings, runs, done, figure_paths, jobs, time.perf_counter() - start, distances)
+    context = report.Context(
+        settings, runs, done, figure_paths, jobs, time.perf_counter() - start, distances, backend.arguments()
+    )
     path = settings.out / settings.report
     write_text(path, report.render(context))
     return path
