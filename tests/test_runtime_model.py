@@ -78,6 +78,7 @@ def test_threads_give_the_serial_results(model):
         ("", ("red", "yellow"), ValueError, "'' gives no verb and no adjective and no adverb"),
         (5, ("red", "yellow"), TypeError, "text must be a str"),
         ("the the the!", ("red", "yellow"), ValueError, "gives no verb .* Read: no word that carries meaning"),
+        ("please do not push red fast", ("red", "yellow"), ValueError, "is negated by 'not'"),
         ("push red", ("red", "yellow"), ValueError, "'push red' gives no adverb. Read: 'push' -> verb push"),
         ("push zzqx fast", ("red", "yellow"), ValueError, "no embedding for 'zzqx'"),
         (

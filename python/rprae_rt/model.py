@@ -87,7 +87,7 @@ class Model:
         """`text` -> (its words that carry meaning, in order; the ones ignored)."""
         if not isinstance(text, str):
             raise TypeError(f"text must be a str, got {type(text).__name__}")
-        kept, ignored = reading.content(reading.words(text), self.manifest.object_nouns)
+        kept, ignored = reading.content(reading.words(text), self.manifest.object_nouns, text)
         unknown = [w for w in kept if w not in self._index]
         if unknown:
             raise ValueError(f"no embedding for {', '.join(repr(w) for w in unknown)} in this bundle's vocabulary")

@@ -22,7 +22,9 @@ def _function_words() -> frozenset[str]:
     return frozenset(w for w in lines if w and not w.startswith("#"))
 
 
-FUNCTION_WORDS = _function_words()
+# Not ignored with the other function words: "do not push red fast" must not push.
+NEGATIONS = frozenset({"not", "no", "never", "nor", "neither", "none", "nothing", "cannot", "without"})
+FUNCTION_WORDS = _function_words() - NEGATIONS
 
 
 @dataclass(frozen=True)
@@ -45,12 +47,15 @@ def words(text: str) -> list[str]:
     return _WORD.findall(text.lower())
 
 
-def content(tokens: Iterable[str], object_nouns: Iterable[str]) -> tuple[list[str], list[str]]:
-    """`tokens` -> (the words that carry the command, the function words and object nouns ignored)."""
+def content(tokens: Iterable[str], object_nouns: Iterable[str], text: str) -> tuple[list[str], list[str]]:
+    """`tokens` of `text` -> (the words that carry the command, the function words and object nouns ignored);
+    ValueError for a negated command, which no reading may turn into an action."""
     ignore = FUNCTION_WORDS | set(object_nouns)
     kept: list[str] = []
     ignored: list[str] = []
     for w in tokens:
+        if w in NEGATIONS or w.endswith(("n't", "n’t")):
+            raise ValueError(f"{text!r} is negated by {w!r}: a negated command is refused, not acted on")
         (ignored if w in ignore else kept).append(w)
     return kept, ignored
 
