@@ -12,6 +12,8 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
+
 from reproductions import tiny_reproduction
 from rprae_rt import cli
 from rprae_train import cluster, plan
@@ -42,6 +44,22 @@ def test_ray_tasks_give_the_process_pools_report(reproduction, nao_data, tmp_pat
     report = (out / "report.md").read_text()
     assert "each a Ray task on a Ray started with 2 CPUs" in report and "--jobs 2 --backend ray`" in report
     assert not list(out.glob(".ray-driver-*"))  # the driver's token goes with it
+
+
+def test_runs_evaluated_already_are_not_sent_to_the_cluster(reproduction, nao_data, tmp_path, monkeypatch):
+    """As when a reproduction is continued from the evaluations kept in the repository: nothing to train."""
+    import shutil
+
+    import ray
+
+    for run in runs(reproduction):
+        (tmp_path / "runs" / run).mkdir(parents=True)
+        shutil.copy(reproduction / "runs" / run / "evaluation.json", tmp_path / "runs" / run)
+    monkeypatch.setattr(ray, "init", lambda *a, **k: pytest.fail("a Ray was started with nothing to run"))
+    settings = plan.Settings(nao_data, tmp_path, "tiny")
+    specs = plan.plan(["glove-6b-50d"], [4], "glove-6b-50d")
+    done = cluster.run_all(specs, settings, [], None, 1, progress=False)
+    assert sorted(done) == runs(reproduction) == sorted(s.name for s in specs)
 
 
 def _task_processes() -> list[int]:

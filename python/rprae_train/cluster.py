@@ -33,7 +33,9 @@ from rprae_train.results import RunResult
 from rprae_train.runs import execute
 
 RETRIES = 3  # a task whose worker dies is run again this many times
-RUN_FILES = (EVALUATION, "checkpoint.pt", LOG)  # what a worker without the driver's filesystem sends back
+# What a worker without the driver's filesystem sends back, in the order they are written: the evaluation,
+# which marks a run done, last.
+RUN_FILES = ("checkpoint.pt", LOG, EVALUATION)
 
 
 @dataclass(frozen=True)
@@ -98,6 +100,10 @@ def run_all(
     from rprae_train import config
 
     preset = config.PRESETS[settings.preset].train
+    # Runs evaluated already are read here: a worker without this filesystem would train them again.
+    done = {s.name: execute(s, settings, sequences) for s in runs if (settings.folder(s) / EVALUATION).is_file()}
+    if len(done) == len(runs):
+        return done
     if address is None:  # "local": a Ray of its own, even where RAY_ADDRESS or a `ray start` names another
         ray.init(address="local", num_cpus=cpus, include_dashboard=False, configure_logging=False, log_to_driver=False)
     else:
@@ -108,7 +114,6 @@ def run_all(
         max_retries=RETRIES,
         retry_exceptions=False,
     )
-    done: dict[str, RunResult] = {}
 
     def reached() -> int:
         logs = (settings.folder(s) / LOG for s in runs if s.name not in done)
@@ -118,7 +123,7 @@ def run_all(
     try:
         with _announced(settings.out) as driver:
             shared = ray.put(sequences)
-            pending = {task.remote(spec, settings, driver, shared): spec for spec in runs}
+            pending = {task.remote(spec, settings, driver, shared): spec for spec in runs if spec.name not in done}
             while pending:
                 ready, _ = ray.wait(list(pending), num_returns=1, timeout=2.0)
                 for ref in ready:
