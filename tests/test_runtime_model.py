@@ -82,6 +82,12 @@ def test_threads_give_the_serial_results(model):
         ("push red", ("red", "yellow"), ValueError, "'push red' gives no adverb. Read: 'push' -> verb push"),
         ("push zzqx fast", ("red", "yellow"), ValueError, "no embedding for 'zzqx'"),
         (
+            "zza zzb zzc zza zzd zze zzf zzg push red fast",
+            ("red", "yellow"),
+            ValueError,
+            "no embedding for 'zza', 'zzb', 'zzc', 'zzd', 'zze' and 2 more in",
+        ),
+        (
             "push green fast",
             ("red", "yellow"),
             ValueError,

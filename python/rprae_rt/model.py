@@ -88,9 +88,11 @@ class Model:
         if not isinstance(text, str):
             raise TypeError(f"text must be a str, got {type(text).__name__}")
         kept, ignored = reading.content(reading.words(text), self.manifest.object_nouns, text)
-        unknown = [w for w in kept if w not in self._index]
+        unknown = list(dict.fromkeys(w for w in kept if w not in self._index))
         if unknown:
-            raise ValueError(f"no embedding for {', '.join(repr(w) for w in unknown)} in this bundle's vocabulary")
+            more = f" and {len(unknown) - 5} more" if len(unknown) > 5 else ""
+            named = ", ".join(repr(w) for w in unknown[:5])
+            raise ValueError(f"no embedding for {named}{more} in this bundle's vocabulary")
         return kept, ignored
 
     def ground(self, text: str) -> tuple[Grounding, ...]:
