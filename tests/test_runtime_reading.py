@@ -34,9 +34,14 @@ def test_words_are_lowercased_without_punctuation_or_digits(text, words):
 
 
 def test_function_words_and_object_nouns_are_ignored_in_order():
-    kept, ignored = reading.content(["please", "push", "the", "red", "cube", "fast"], nao.OBJECT_NOUNS, "")
+    kept, ignored = reading.content(
+        ["please", "push", "the", "red", "cube", "fast"], reading.ignorable(nao.OBJECT_NOUNS), ""
+    )
     assert kept == ["push", "red", "fast"] and ignored == ["please", "the", "cube"]
-    assert reading.content(["push", "cube"], [], "") == (["push", "cube"], [])  # the nouns are the bundle's
+    assert reading.content(["push", "cube"], reading.ignorable([]), "") == (
+        ["push", "cube"],
+        [],
+    )  # the nouns are the bundle's
 
 
 @pytest.mark.parametrize(
@@ -44,7 +49,7 @@ def test_function_words_and_object_nouns_are_ignored_in_order():
 )
 def test_a_negated_command_is_refused_not_read_without_its_negation(text):
     with pytest.raises(ValueError, match=r"is negated by ['\"](not|never|don't|no)['\"]: a negated command is refused"):
-        reading.content(reading.words(text), nao.OBJECT_NOUNS, text)
+        reading.content(reading.words(text), reading.ignorable(nao.OBJECT_NOUNS), text)
 
 
 def test_no_word_of_a_synonym_group_is_a_function_word():

@@ -50,6 +50,7 @@ class Model:
         self._start = np.asarray(m.initial_posture, np.float32)
         self._trained = list(m.trained_words)
         self._slots = list(m.parts_of_speech)
+        self._ignorable = reading.ignorable(m.object_nouns)
         self._reads_as = {w: (g, m.part_of_speech(g)) for w, g in m.groups.items()}  # word -> (group, part of speech)
         trained = self._retrofit(np.stack([self._vector(w) for w in self._trained]))
         self._centre = trained.mean(axis=0)  # the direction every retrofitted word shares
@@ -87,7 +88,7 @@ class Model:
         """`text` -> (its words that carry meaning, in order; the ones ignored)."""
         if not isinstance(text, str):
             raise TypeError(f"text must be a str, got {type(text).__name__}")
-        kept, ignored = reading.content(reading.words(text), self.manifest.object_nouns, text)
+        kept, ignored = reading.content(reading.words(text), self._ignorable, text)
         unknown = list(dict.fromkeys(w for w in kept if w not in self._index))
         if unknown:
             more = f" and {len(unknown) - 5} more" if len(unknown) > 5 else ""

@@ -47,10 +47,14 @@ def words(text: str) -> list[str]:
     return _WORD.findall(text.lower())
 
 
-def content(tokens: Iterable[str], object_nouns: Iterable[str], text: str) -> tuple[list[str], list[str]]:
-    """`tokens` of `text` -> (the words that carry the command, the function words and object nouns ignored);
+def ignorable(object_nouns: Iterable[str]) -> frozenset[str]:
+    """The words a command's reading ignores: the function words and a bundle's object nouns."""
+    return FUNCTION_WORDS | frozenset(object_nouns)
+
+
+def content(tokens: Iterable[str], ignore: frozenset[str], text: str) -> tuple[list[str], list[str]]:
+    """`tokens` of `text` -> (the words that carry the command, those in `ignore` (see `ignorable`));
     ValueError for a negated command, which no reading may turn into an action."""
-    ignore = FUNCTION_WORDS | set(object_nouns)
     kept: list[str] = []
     ignored: list[str] = []
     for w in tokens:

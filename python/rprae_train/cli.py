@@ -258,7 +258,7 @@ def reproduce_command(args: argparse.Namespace) -> int:
         raise ValueError(f"--seeds names a seed twice: {args.seeds!r}")
     if Path(args.report).name != args.report or not args.report.endswith(".md"):
         raise ValueError(f"--report is a file name (NAME.md) inside --out, got {args.report!r}")
-    backend = reproduce.Backend(args.backend, args.address)
+    backend = plan.Backend(args.backend, args.address)
     if backend.name == "ray":
         _needs_ray()
     runs = plan.plan(embeddings, folds, ablation, seeds)

@@ -18,6 +18,7 @@ from that folder, one on another node trains the run again.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import socket
 import uuid
@@ -59,7 +60,7 @@ def execute_anywhere(
     if token_file.is_file() and token_file.read_text() == driver.token:
         return execute(spec, settings, sequences), None
     root = scratch or Path.home() / ".cache" / "rprae" / "ray"
-    local = Settings(settings.data, root / driver.key, settings.preset, settings.report, settings.device)
+    local = dataclasses.replace(settings, out=root / driver.key)
     result = execute(spec, local, sequences)
     folder = local.folder(spec)
     return result, {name: (folder / name).read_bytes() for name in RUN_FILES if (folder / name).is_file()}

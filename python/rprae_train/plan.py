@@ -58,6 +58,27 @@ class Settings:
         return self.out / ("figures" if stem == "report" else f"figures-{stem}")
 
 
+@dataclass(frozen=True)
+class Backend:
+    """Where the runs train: "processes" (this machine, `jobs` at a time) or "ray" (tasks on the cluster at
+    `address`, or on a Ray started here with `jobs` CPUs when it is None; rprae_train.cluster)."""
+
+    name: str = "processes"
+    address: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.name not in ("processes", "ray"):
+            raise ValueError(f"--backend is processes or ray, got {self.name!r}")
+        if self.address is not None and self.name != "ray":
+            raise ValueError("--address is the Ray cluster to run on: it needs --backend ray")
+
+    def arguments(self) -> str:
+        """What `rprae reproduce` is given to choose this backend."""
+        if self.name == "processes":
+            return ""
+        return " --backend ray" + (f" --address {self.address}" if self.address else "")
+
+
 def plan(
     embeddings: Sequence[str] = EMBEDDINGS,
     folds: Sequence[int] = FOLDS,

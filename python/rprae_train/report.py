@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from rprae_train import paper
-from rprae_train.plan import RunSpec, Settings
+from rprae_train.plan import Backend, RunSpec, Settings
 from rprae_train.results import N_UNSEEN, RunResult
 
 Pick = Callable[[RunResult], float]
@@ -34,7 +34,7 @@ class Context:
     jobs: int
     seconds: float  # wall time of the invocation that wrote the report
     distances: dict[str, float]  # metrics.recording_distances of the data
-    backend: str = ""  # the arguments that chose where the runs trained (reproduce.Backend.arguments)
+    backend: Backend = Backend()  # where the runs trained
 
 
 def render(ctx: Context) -> str:
@@ -194,10 +194,10 @@ def _header(ctx: Context) -> str:
 
 
 def _where(ctx: Context) -> str:
-    if not ctx.backend:
+    if ctx.backend.name == "processes":
         return f"{ctx.jobs} single-threaded processes at a time"
-    if "--address" in ctx.backend:
-        return "each a Ray task on the cluster (`" + ctx.backend.strip() + "`)"
+    if ctx.backend.address:
+        return f"each a Ray task on the cluster (`{ctx.backend.arguments().strip()}`)"
     return f"each a Ray task on a Ray started with {ctx.jobs} CPUs"
 
 
@@ -230,7 +230,7 @@ def _command(ctx: Context) -> str:
     return (
         f"rprae reproduce --data {s.data} --out {s.out} --preset {s.preset} --folds {folds} "
         f"--embeddings {embeddings} --ablation {ablation} --seeds {seeds} --jobs {ctx.jobs}{device}{report}"
-        f"{ctx.backend}"
+        f"{ctx.backend.arguments()}"
     )
 
 

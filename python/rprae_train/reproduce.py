@@ -14,12 +14,11 @@ import os
 import threading
 import time
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
-from dataclasses import dataclass
 from pathlib import Path
 
 from rprae_rt._files import write_text
 from rprae_train import figures, report
-from rprae_train.plan import LOG, RunSpec, Settings, iterations
+from rprae_train.plan import LOG, Backend, RunSpec, Settings, iterations
 from rprae_train.results import RunResult
 from rprae_train.runs import execute
 
@@ -87,27 +86,6 @@ def run_all(runs: list[RunSpec], settings: Settings, jobs: int, *, progress: boo
     return done
 
 
-@dataclass(frozen=True)
-class Backend:
-    """Where the runs train: "processes" (this machine, `jobs` at a time) or "ray" (tasks on the cluster at
-    `address`, or on a Ray started here with `jobs` CPUs when it is None; rprae_train.cluster)."""
-
-    name: str = "processes"
-    address: str | None = None
-
-    def __post_init__(self) -> None:
-        if self.name not in ("processes", "ray"):
-            raise ValueError(f"--backend is processes or ray, got {self.name!r}")
-        if self.address is not None and self.name != "ray":
-            raise ValueError("--address is the Ray cluster to run on: it needs --backend ray")
-
-    def arguments(self) -> str:
-        """What `rprae reproduce` is given to choose this backend."""
-        if self.name == "processes":
-            return ""
-        return " --backend ray" + (f" --address {self.address}" if self.address else "")
-
-
 def reproduce(
     settings: Settings, runs: list[RunSpec], jobs: int, *, progress: bool = True, backend: Backend = Backend()
 ) -> Path:
@@ -123,9 +101,7 @@ def reproduce(
         done = run_all(runs, settings, jobs, progress=progress)
     figure_paths = figures.draw(settings, runs, recordings)
     distances = metrics.recording_distances(recordings)
-    context = report.Context(
-        settings, runs, done, figure_paths, jobs, time.perf_counter() - start, distances, backend.arguments()
-    )
+    context = report.Context(settings, runs, done, figure_paths, jobs, time.perf_counter() - start, distances, backend)
     path = settings.out / settings.report
     write_text(path, report.render(context))
     return path
