@@ -5,7 +5,11 @@
 One thread for both (onnxruntime intra-op 1, torch.set_num_threads(1)); the
 PyTorch model is built before the timing and run under torch.no_grad(), the
 same command each call. Import time of rprae_rt is measured in a fresh
-interpreter; resident memory after the first act() too.
+interpreter; resident memory after the first act() too. With a bundle that
+has a word encoder, act() is also timed on commands whose adverb is outside
+the table, each word's first use (the encoder runs; GloVe words of rank
+60,000 on that the bundle reads as an adverb), against act() on table words;
+the encoder's load on first use is timed apart.
 """
 
 from __future__ import annotations
@@ -77,6 +81,7 @@ def main() -> None:
             net.act(net.encode_description(ids), start, image)
 
     eager = time_calls(torch_act, max(200, args.calls // 5))
+    outside = time_outside_words(args.bundle, min(300, args.calls))
     o50, o99 = percentiles(ours)
     t50, t99 = percentiles(eager)
     print(f"act({COMMAND!r}) on one thread, {len(ours)} calls (torch {len(eager)})")
@@ -92,6 +97,44 @@ def main() -> None:
         f"targets: p50 <= 1 ms: {'met' if o50 <= 1 else 'NOT met'}; >= 10x torch eager: "
         f"{'met' if t50 / o50 >= 10 else 'NOT met'} ({t50 / o50:.1f}x)"
     )
+    if outside:
+        w50, w99 = percentiles(outside)
+        print()
+        print(f"act('push red <adverb outside the table>'), each word's first use, {len(outside)} words")
+        print()
+        print("| command | p50 ms | p99 ms | x table words (p50) |")
+        print("|---|---|---|---|")
+        print(f"| {COMMAND!r} (table words) | {o50:.3f} | {o99:.3f} | 1.0 |")
+        print(f"| 'push red <w>', <w> outside the table | {w50:.3f} | {w99:.3f} | {w50 / o50:.1f} |")
+        print(f"target: p50 <= 20 ms for a word outside the table: {'met' if w50 <= 20 else 'NOT met'}")
+
+
+def time_outside_words(bundle: str, n: int) -> list[float]:
+    """act() times of 'push red <w>' for n words outside the table that read as an adverb, first use each."""
+    import rprae_rt
+    from rprae_train import embeddings
+
+    probe = rprae_rt.load(bundle)
+    if probe.manifest.word_encoder is None:
+        return []
+    table = set(probe.manifest.words)
+    words = []
+    for w in embeddings.load().most_frequent(400_000)[60_000:]:
+        if len(words) == n:
+            break
+        if w.isalpha() and w.islower() and w not in table and probe.ground(w)[0].part_of_speech == "adverb":
+            words.append(w)
+    timed = rprae_rt.load(bundle)  # its encoder has seen none of them
+    timed.act(COMMAND)
+    t = time.perf_counter()
+    timed.word_encoder()
+    print(f"the word encoder loads on the first word outside the table: {time.perf_counter() - t:.3f} s")
+    out = []
+    for w in words:
+        t = time.perf_counter()
+        timed.act(f"push red {w}")
+        out.append(time.perf_counter() - t)
+    return out
 
 
 if __name__ == "__main__":

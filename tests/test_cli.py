@@ -147,3 +147,29 @@ sys.exit(main({argv!r}))
 """
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     one_line_error(res, r"needs the training tools \(torch is missing\): pip install 'rprae\[train\]'")
+
+
+def test_ground_says_how_each_word_reads_and_where_its_vector_came_from():
+    import json
+
+    res = rprae("ground", "crimson", "unhurriedly", "--json")
+    assert res.returncode == 0, res.stderr
+    crimson, unhurriedly = json.loads(res.stdout)
+    assert crimson["word"] == "crimson" and not crimson["encoded"] and unhurriedly["encoded"]
+    text = rprae("ground", "unhurriedly").stdout
+    assert text.startswith("'unhurriedly' -> adverb") and "embedded by the word encoder" in text
+
+
+def test_ground_counts_a_thesaurus_by_group(tmp_path):
+    import json
+    from pathlib import Path
+
+    thesaurus = Path(__file__).parent / "data" / "thesaurus.json"
+    res = rprae("ground", "--thesaurus", str(thesaurus))
+    assert res.returncode == 0, res.stderr
+    total = sum(len(ws) for ws in json.loads(thesaurus.read_text())["groups"].values())
+    assert re.search(rf"^\| all \| {total} \| \d+ \(\d+%\) \| \d+ \(\d+%\) \| \d+ \|$", res.stdout, re.M)
+    (tmp_path / "bad.json").write_text('{"groups": {"purple": ["violet"]}}')
+    bad = rprae("ground", "--thesaurus", str(tmp_path / "bad.json"))
+    assert bad.returncode == 2 and "groups purple are not this bundle's" in bad.stderr
+    assert "give the words to ground" in rprae("ground").stderr

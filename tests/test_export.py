@@ -122,3 +122,49 @@ def test_manifest_evaluation_is_computed_on_the_bundle_and_agrees_with_the_check
             assert ours["speed"][n] == pytest.approx(theirs["speed"][n], abs=0.01)
             assert ours["proxy"][n] == pytest.approx(theirs["proxy"][n], abs=0.01)
     assert set(stored["test_by_unseen_word"]) == {words[1] for words in GROUPS.values()}  # word set 2
+
+
+@pytest.fixture(scope="module")
+def sentence_encoder_run(nao_data, tmp_path_factory):
+    """(checkpoint, embeddings): a tiny rPRAE on a 340-word sentence-encoder table in 20 dimensions."""
+    from rprae_train import config, embeddings, train
+
+    root = tmp_path_factory.mktemp("minilm")
+    emb = embeddings.sentence_encoder(words=300, dim=20, cache=root / "cache")
+    t = train.Trainer(train.Run("rprae", config.preset("tiny", embed_dim=emb.dim), 2, 0, emb), nao.load(nao_data))
+    t.step()
+    checkpoint.save(root / "checkpoint.pt", t.state())
+    return root / "checkpoint.pt", emb
+
+
+def test_a_sentence_encoder_bundle_carries_its_word_encoder_and_acts_on_any_word(sentence_encoder_run, tmp_path):
+    import rprae_rt
+    from rprae_train import export
+
+    ckpt, emb = sentence_encoder_run
+    manifest = json.loads(export.export_bundle(ckpt, emb, None, tmp_path / "b", n_frequent=100).read_text())
+    assert {manifest["word_encoder"]["graph"], manifest["word_encoder"]["tokenizer"]} <= set(manifest["files"])
+    assert len(manifest["words"]) == 140
+    model = rprae_rt.load(tmp_path / "b")
+    assert "unhurriedly" not in manifest["words"]
+    assert [g.encoded for g in model.ground("push unhurriedly")] == [False, True]
+
+
+def test_a_bundle_exported_without_the_encoder_can_be_given_it(sentence_encoder_run, tiny_bundle, tmp_path):
+    from rprae_rt.bundle import read
+    from rprae_train import embeddings, export
+
+    ckpt, emb = sentence_encoder_run
+    export.export_bundle(ckpt, emb, None, tmp_path / "b", encoder=False)
+    before = read(tmp_path / "b").manifest
+    assert before.word_encoder is None and len(before.words) == 340
+    export.add_word_encoder(tmp_path / "b", emb, n_frequent=100)
+    after = read(tmp_path / "b").manifest  # every checksum holds
+    assert after.word_encoder is not None and after.words == before.words[:140]
+    assert {k: v for k, v in after.files.items() if k in before.files and k != "embeddings.npy"} == {
+        k: v for k, v in before.files.items() if k != "embeddings.npy"
+    }  # the graphs are untouched
+    with pytest.raises(ValueError, match="was trained with embeddings"):
+        export.add_word_encoder(tiny_bundle[1], emb)
+    with pytest.raises(ValueError, match="are a fixed table"):
+        export.add_word_encoder(tiny_bundle[1], embeddings.load())

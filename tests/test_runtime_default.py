@@ -16,7 +16,7 @@ from rprae_rt import default, nao
 
 def test_the_default_bundle_ships_checked_and_small():
     b = bundle_files.read(rprae_rt.DEFAULT_BUNDLE)  # every sha256 checked
-    assert sum(f.stat().st_size for f in b.path.iterdir()) <= 10 * 1024 * 1024
+    assert sum(f.stat().st_size for f in b.path.iterdir()) <= 30_000_000  # the word encoder is 23 MB of it
     training = b.manifest.training
     assert (training["fold"], training["actions"], training["preset"], training["model"]) == (0, "all", "cpu", "rprae")
     assert sorted(b.manifest.trained_words) == sorted(w for w in b.manifest.groups)  # every word trained on

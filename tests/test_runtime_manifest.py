@@ -41,6 +41,12 @@ def test_object_nouns_are_optional_for_older_bundles():
     assert "cube" in Manifest.from_dict(SHIPPED).object_nouns
 
 
+def test_a_word_encoder_is_optional_and_names_two_of_the_files():
+    assert Manifest.from_dict(edited("word_encoder", None)).word_encoder is None
+    encoder = Manifest.from_dict(SHIPPED).word_encoder
+    assert encoder is not None and {encoder.graph, encoder.tokenizer} <= set(SHIPPED["files"])
+
+
 @pytest.mark.parametrize(
     "path, value, message",
     [
@@ -81,6 +87,10 @@ def test_object_nouns_are_optional_for_older_bundles():
         ("object_nouns", ["cube", "cube"], "object_nouns lists 'cube' twice"),
         ("object_nouns", ["Cube"], "object_nouns: 'Cube' must be a lowercase word outside the synonym table"),
         ("object_nouns", ["red"], "object_nouns: 'red' must be a lowercase word"),
+        ("word_encoder", "word_encoder.onnx", "word_encoder must be a JSON object or null, got str"),
+        ("word_encoder:tokenizer", None, "word_encoder: missing tokenizer"),
+        ("word_encoder:graph", "other.onnx", "word_encoder: 'other.onnx' is not one of the files"),
+        ("word_encoder:source", "", r"word_encoder.source must be a non-empty string"),
     ],
 )
 def test_a_bad_field_is_named(path, value, message):

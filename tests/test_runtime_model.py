@@ -85,7 +85,8 @@ def test_threads_give_the_serial_results(model):
             "zza zzb zzc zza zzd zze zzf zzg push red fast",
             ("red", "yellow"),
             ValueError,
-            "no embedding for 'zza', 'zzb', 'zzc', 'zzd', 'zze' and 2 more in",
+            "no embedding for 'zza', 'zzb', 'zzc', 'zzd', 'zze' and 2 more: this bundle's table lacks them and it "
+            "has no word encoder",
         ),
         (
             "push green fast",

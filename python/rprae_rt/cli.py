@@ -141,6 +141,53 @@ def _plot(joints: np.ndarray, title: str, path: str) -> None:
     plt.close(fig)
 
 
+def _ground(args: argparse.Namespace) -> int:
+    import json
+
+    from rprae_rt.default import model
+
+    m = model(args.bundle)
+    if args.thesaurus:
+        return _ground_thesaurus(m, args.thesaurus)
+    if not args.words:
+        raise ValueError("give the words to ground, or --thesaurus FILE")
+    grounding = m.ground(" ".join(args.words))
+    if args.json:
+        print(json.dumps([dataclasses.asdict(g) for g in grounding]))
+    for g in [] if args.json else grounding:
+        print(g.why())
+    return 0
+
+
+def _ground_thesaurus(m: Any, path: str) -> int:
+    """How many words of each group of a thesaurus file ({"groups": {group: [word, ...] or {word: why}}})
+    the bundle grounds in that group, and in its part of speech."""
+    import json
+
+    try:
+        groups = json.loads(open(path).read())["groups"]
+        expected = {str(w): str(g) for g, ws in groups.items() for w in ws}
+    except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
+        raise ValueError(f"{path}: not a thesaurus file with a 'groups' object of word lists ({e})") from None
+    known = {g for gs in m.manifest.parts_of_speech.values() for g in gs}
+    stray = sorted({g for g in expected.values() if g not in known})
+    if stray:
+        raise ValueError(f"{path}: groups {', '.join(stray)} are not this bundle's")
+    grounding = m.ground(" ".join(expected))
+    print("| group | words | own group | own part of speech | embedded by the word encoder |")
+    print("|---|---|---|---|---|")
+    rows = {g: [x for x in grounding if expected[x.word] == g] for g in dict.fromkeys(expected.values())}
+    rows["all"] = list(grounding)
+    for group, found in rows.items():
+        own = sum(x.group == expected[x.word] for x in found)
+        pos = sum(x.part_of_speech == m.manifest.part_of_speech(expected[x.word]) for x in found)
+        encoded = sum(x.encoded for x in found)
+        print(
+            f"| {group} | {len(found)} | {own} ({own / len(found):.0%}) | {pos} ({pos / len(found):.0%}) | {encoded} |"
+        )
+    return 0
+
+
 def _describe(args: argparse.Namespace) -> int:
     from rprae_rt.default import describe
 
@@ -177,6 +224,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.add_argument("--plot", help="also plot the joints to this PNG")
     p.set_defaults(run=_act)
+    p = sub.add_parser("ground", help="how the model reads words: each one's synonym group, nearest trained word")
+    p.add_argument("words", nargs="*", help="e.g. crimson unhurriedly")
+    p.add_argument("--bundle", help="an exported bundle folder; default: the model shipped with rprae")
+    p.add_argument("--thesaurus", help="a JSON file of words by group (tests/data/thesaurus.json): how many read right")
+    p.add_argument("--json", action="store_true", help="print JSON instead of text")
+    p.set_defaults(run=_ground)
     p = sub.add_parser("describe", help="describe a trajectory (text matrix or .npy, T x 10) in words")
     p.add_argument("file")
     p.add_argument("--bundle", help="an exported bundle folder; default: the model shipped with rprae")

@@ -14,11 +14,33 @@ from typing import Any
 FORMAT_VERSION = 2
 N_JOINTS = 10  # NAO: both arms' joint angles, also the length of an image feature vector
 _SHA256 = re.compile(r"[0-9a-f]{64}")
-_OPTIONAL = ("object_nouns", "training", "evaluation")  # absent from older bundles of this format
+_OPTIONAL = ("object_nouns", "word_encoder", "training", "evaluation")  # absent from older bundles of this format
 
 
 class ManifestError(ValueError):
     """A manifest field is missing or has the wrong type, range or length."""
+
+
+@dataclass(frozen=True)
+class WordEncoder:
+    """The graph that embeds a word outside the table like the table's words (rprae_rt.word_encoder)."""
+
+    graph: str  # ONNX: input_ids, attention_mask (N, L) int64 -> vectors (N, E)
+    tokenizer: str  # a `tokenizers` tokenizer.json, without padding
+    source: str  # what the graph is, in words
+
+    @classmethod
+    def from_dict(cls, d: Any, files: dict[str, str]) -> WordEncoder:
+        if not isinstance(d, dict):
+            raise ManifestError(f"word_encoder must be a JSON object or null, got {_short(d)}")
+        missing = [k for k in cls.__dataclass_fields__ if k not in d]
+        if missing:
+            raise ManifestError(f"word_encoder: missing {', '.join(missing)}")
+        w = cls(*(_string(d[k], f"word_encoder.{k}") for k in cls.__dataclass_fields__))
+        for name in (w.graph, w.tokenizer):
+            if name not in files:
+                raise ManifestError(f"word_encoder: {name!r} is not one of the files")
+        return w
 
 
 @dataclass(frozen=True)
@@ -39,6 +61,7 @@ class Manifest:
     scenes: dict[str, list[float]]  # "left,right" -> 10 image features
     initial_posture: list[float]  # (10,) normalized joint angles
     object_nouns: list[str] = field(default_factory=list)  # what a command may call the object; ignored in reading
+    word_encoder: WordEncoder | None = None  # without one, a command may only use the words of the table
     training: dict[str, Any] = field(default_factory=dict)
     evaluation: dict[str, Any] = field(default_factory=dict)
 
@@ -69,10 +92,11 @@ class Manifest:
         missing = [k for k in cls.__dataclass_fields__ if k not in d and k not in _OPTIONAL]
         if missing:
             raise ManifestError(f"missing {', '.join(missing)}")
+        files = _mapping(d, "files", _file_name, _digest)
         m = cls(
             format_version=version,
             opset=_int(d, "opset", 1),
-            files=_mapping(d, "files", _file_name, _digest),
+            files=files,
             words=_strings(d, "words", unique=True),
             bos_eos=_floats(d, "bos_eos"),
             tokens=_strings(d, "tokens", unique=True),
@@ -86,6 +110,7 @@ class Manifest:
             scenes=_mapping(d, "scenes", _string, lambda v, n: _floats({n: v}, n, N_JOINTS)),
             initial_posture=_floats(d, "initial_posture", N_JOINTS),
             object_nouns=_strings(d, "object_nouns", unique=True, empty=True) if "object_nouns" in d else [],
+            word_encoder=None if d.get("word_encoder") is None else WordEncoder.from_dict(d["word_encoder"], files),
             training=_mapping(d, "training", _string, lambda v, n: v) if "training" in d else {},
             evaluation=_mapping(d, "evaluation", _string, lambda v, n: v) if "evaluation" in d else {},
         )

@@ -7,6 +7,7 @@ reused; `act` and `describe` are safe to call from several threads.
 from __future__ import annotations
 
 import os
+import threading
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -17,6 +18,7 @@ from rprae_rt import _arrays, reading
 from rprae_rt.bundle import GRAPHS, Bundle, read
 from rprae_rt.manifest import N_JOINTS
 from rprae_rt.reading import Grounding
+from rprae_rt.word_encoder import WordEncoder
 
 Scene = tuple[str, str] | Any
 
@@ -44,6 +46,9 @@ class Model:
         }
         self._vectors = bundle.embeddings
         self._index = {w: i for i, w in enumerate(m.words)}
+        self._threads = threads
+        self._encoder: WordEncoder | None = None  # loaded on the first word outside the table (23 MB)
+        self._encoder_lock = threading.Lock()
         self._bos = np.asarray(m.bos_eos, np.float32)
         self._tokens = list(m.tokens)
         self._scenes = {_scene_key(k): np.asarray(v, np.float32) for k, v in m.scenes.items()}
@@ -52,7 +57,7 @@ class Model:
         self._slots = list(m.parts_of_speech)
         self._ignorable = reading.ignorable(m.object_nouns)
         self._reads_as = {w: (g, m.part_of_speech(g)) for w, g in m.groups.items()}  # word -> (group, part of speech)
-        trained = self._retrofit(np.stack([self._vector(w) for w in self._trained]))
+        trained = self._retrofit(self._embed(self._trained))
         self._centre = trained.mean(axis=0)  # the direction every retrofitted word shares
         self._trained_unit = _unit(trained - self._centre)
 
@@ -66,6 +71,27 @@ class Model:
 
     def _vector(self, word: str) -> np.ndarray:
         return np.asarray(self._vectors[self._index[word]], np.float32)
+
+    def _embed(self, words: Sequence[str]) -> np.ndarray:
+        """Pre-trained vectors (len(words), E): the table's, or the word encoder's for the words it lacks."""
+        out = np.empty((len(words), self.manifest.embedding_dim), np.float32)
+        outside = [k for k, w in enumerate(words) if w not in self._index]
+        for k, w in enumerate(words):
+            if w in self._index:
+                out[k] = self._vectors[self._index[w]]
+        if outside:
+            out[outside] = self.word_encoder()([words[k] for k in outside])
+        return out
+
+    def word_encoder(self) -> WordEncoder:
+        """The bundle's word encoder, loaded on first use; ValueError when the bundle has none."""
+        we = self.manifest.word_encoder
+        if we is None:
+            raise ValueError(f"{self.bundle.path} has no word encoder: it embeds only the words of its table")
+        with self._encoder_lock:
+            if self._encoder is None:
+                self._encoder = WordEncoder(self.bundle.file(we.graph), self.bundle.file(we.tokenizer), self._threads)
+            return self._encoder
 
     def _retrofit(self, vectors: np.ndarray) -> np.ndarray:
         return self._run("retrofit.onnx", vectors=vectors.astype(np.float32))[0]
@@ -90,10 +116,12 @@ class Model:
             raise TypeError(f"text must be a str, got {type(text).__name__}")
         kept, ignored = reading.content(reading.words(text), self._ignorable, text)
         unknown = list(dict.fromkeys(w for w in kept if w not in self._index))
-        if unknown:
+        if unknown and self.manifest.word_encoder is None:
             more = f" and {len(unknown) - 5} more" if len(unknown) > 5 else ""
             named = ", ".join(repr(w) for w in unknown[:5])
-            raise ValueError(f"no embedding for {named}{more} in this bundle's vocabulary")
+            raise ValueError(
+                f"no embedding for {named}{more}: this bundle's table lacks them and it has no word encoder"
+            )
         return kept, ignored
 
     def ground(self, text: str) -> tuple[Grounding, ...]:
@@ -102,7 +130,7 @@ class Model:
         words, _ = self._read(text)
         if not words:
             return ()
-        return self._ground(words, self._retrofit(np.stack([self._vector(w) for w in words])))
+        return self._ground(words, self._retrofit(self._embed(words)))
 
     def _ground(self, words: list[str], embedded: np.ndarray) -> tuple[Grounding, ...]:
         sims = _unit(embedded - self._centre) @ self._trained_unit.T
@@ -110,7 +138,7 @@ class Model:
         for w, s in zip(words, sims):
             nearest = self._trained[int(s.argmax())]
             group, pos = self._reads_as.get(w) or self._reads_as[nearest]
-            out.append(Grounding(w, group, pos, nearest, float(s.max()), w in self._reads_as))
+            out.append(Grounding(w, group, pos, nearest, float(s.max()), w in self._reads_as, w not in self._index))
         return tuple(out)
 
     def act(self, text: str, scene: Scene = ("red", "yellow")) -> Action:
@@ -118,7 +146,7 @@ class Model:
         the model generates in `scene`. Words are read by meaning in any order (rprae_rt.reading)."""
         image = self._image(scene)
         words, ignored = self._read(text)
-        embedded = self._retrofit(np.stack([self._bos, *[self._vector(w) for w in words]]))  # row by row
+        embedded = self._retrofit(np.concatenate([self._bos[None], self._embed(words)]))  # row by row
         grounding = self._ground(words, embedded[1:])
         roles = reading.assign(grounding, self._slots, text)
         if isinstance(scene, tuple) and isinstance(scene[0], str):

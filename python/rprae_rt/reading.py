@@ -35,11 +35,13 @@ class Grounding:
     nearest: str  # the nearest word the model was trained on, after retrofitting
     similarity: float  # cosine to `nearest` once the trained words' mean is removed, in [-1, 1]
     in_table: bool  # the word is one of the bundle's synonym-table words: its group is the table's
+    encoded: bool = False  # the word's vector came from the bundle's word encoder: its embeddings table lacks it
 
     def why(self) -> str:
         """How the word was read, e.g. "'crimson' -> red (nearest trained word 'scarlet', similarity 0.62)"."""
         how = "a word of the synonym table" if self.in_table else f"nearest trained word {self.nearest!r}"
-        return f"{self.word!r} -> {self.part_of_speech} {self.group} ({how}, similarity {self.similarity:.2f})"
+        source = ", embedded by the word encoder" if self.encoded else ""
+        return f"{self.word!r} -> {self.part_of_speech} {self.group} ({how}, similarity {self.similarity:.2f}{source})"
 
 
 def words(text: str) -> list[str]:

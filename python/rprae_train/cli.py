@@ -287,8 +287,13 @@ def register_export(sub: Any) -> None:
     p.add_argument(
         "--words",
         type=positive,
-        default=50_000,
-        help="frequent words in the bundle's table beside the 40 of the dataset",
+        help="frequent words in the bundle's table beside the 40 of the dataset (default 20,000 with a word "
+        "encoder, 50,000 without)",
+    )
+    p.add_argument(
+        "--no-word-encoder",
+        action="store_true",
+        help="leave the sentence encoder out (23 MB): a command may then only use the table's words",
     )
     p.add_argument(
         "--no-evaluation",
@@ -306,7 +311,9 @@ def export_command(args: argparse.Namespace) -> int:
     emb = embeddings.load(args.embeddings) if args.embeddings else embeddings.load_recorded(meta.embeddings["name"])
     needs_data = not args.no_evaluation or meta.scenes is None
     recordings = nao.load(args.data) if needs_data else None
-    manifest = export.export_bundle(Path(args.checkpoint), emb, recordings, Path(args.out), n_frequent=args.words)
+    manifest = export.export_bundle(
+        Path(args.checkpoint), emb, recordings, Path(args.out), n_frequent=args.words, encoder=not args.no_word_encoder
+    )
     if recordings is not None and not args.no_evaluation:
         evaluation = export.add_evaluation(manifest, recordings)
         summary, re = evaluation["summary"]["test"], evaluation["reenact"]
@@ -319,4 +326,29 @@ def export_command(args: argparse.Namespace) -> int:
             + ", ".join(f"{k} {summary[k]['0']:.3f}" for k in ("dtw", "speed", "proxy"))
         )
     print(f"bundle: {manifest.parent} ({sum(f.stat().st_size for f in manifest.parent.iterdir()) / 1e6:.1f} MB)")
+    return 0
+
+
+def register_add_word_encoder(sub: Any) -> None:
+    p = sub.add_parser(
+        "add-word-encoder",
+        help="give a bundle exported without one the word encoder of its embeddings (any word gets a vector)",
+    )
+    p.add_argument("bundle", help="the bundle folder; its graphs stay, its table and manifest are rewritten")
+    p.add_argument("--embeddings", help="where the bundle's embeddings are (default: the name it records)")
+    p.add_argument("--words", type=positive, help="frequent words in the table beside the 40 (default 20,000)")
+    p.set_defaults(run=_needs_training_tools(add_word_encoder_command))
+
+
+def add_word_encoder_command(args: argparse.Namespace) -> int:
+    from rprae_rt.bundle import read
+    from rprae_train import embeddings, export
+
+    bundle = read(args.bundle)
+    name = bundle.manifest.training.get("embeddings", {}).get("name")
+    if not args.embeddings and not name:
+        raise ValueError(f"{args.bundle}: the manifest does not say which embeddings it was trained with")
+    emb = embeddings.load(args.embeddings) if args.embeddings else embeddings.load_recorded(name)
+    export.add_word_encoder(bundle.path, emb, args.words)
+    print(f"bundle: {bundle.path} ({sum(f.stat().st_size for f in bundle.path.iterdir()) / 1e6:.1f} MB)")
     return 0

@@ -14,7 +14,10 @@ The action decoder's S = max_steps steps are unrolled inside its graph, so
 one act() is three session runs. The bundle also holds the pre-trained
 vectors of the dataset's words and the most frequent words of the
 embeddings (float16), the scenes (mean initial image per cube arrangement),
-and the initial posture (mean first row).
+and the initial posture (mean first row). With the sentence encoder's
+embeddings it holds the encoder too (rprae_train.word_encoder), which embeds
+any word outside the table; the table is then smaller (`TABLE_WORDS`), as
+the encoder takes 1-2 ms a word where the table takes nothing.
 """
 
 from __future__ import annotations
@@ -30,17 +33,18 @@ import torch
 from torch import nn
 
 from rprae_rt import nao
-from rprae_rt._files import write_text
+from rprae_rt._files import atomic, write_text
 from rprae_rt.bundle import GRAPHS, sha256
-from rprae_rt.manifest import FORMAT_VERSION, Manifest
+from rprae_rt.manifest import FORMAT_VERSION, Manifest, WordEncoder
 from rprae_rt.nao import Recording
-from rprae_train import checkpoint
+from rprae_train import checkpoint, word_encoder
 from rprae_train.embeddings import Embeddings, frequent_words
 from rprae_train.folds import Fold
 from rprae_train.model import DESCRIPTION_LENGTH, RPRAE
 from rprae_train.synonyms import BOS_EOS, COLORS, PARTS_OF_SPEECH, TOKENS, WORDS, group_of
 
 OPSET = 17
+TABLE_WORDS = {False: 50_000, True: 20_000}  # frequent words in the table, without / with a word encoder
 
 
 class _Retrofit(nn.Module):
@@ -196,12 +200,19 @@ def _graphs(
 
 
 def export_bundle(
-    ckpt: Path, emb: Embeddings, recordings: list[Recording] | None, out: Path, *, n_frequent: int = 50_000
+    ckpt: Path,
+    emb: Embeddings,
+    recordings: list[Recording] | None,
+    out: Path,
+    *,
+    n_frequent: int | None = None,
+    encoder: bool = True,
 ) -> Path:
     """Write the bundle folder `out` (its manifest last, atomically); returns the manifest's path.
 
-    The scenes and the initial posture come from the checkpoint, or from `recordings` for a checkpoint
-    written before it stored them."""
+    The table holds the 40 words and `n_frequent` frequent ones (default `TABLE_WORDS`); `encoder` adds the
+    word encoder when `emb` is the sentence encoder's. The scenes and the initial posture come from the
+    checkpoint, or from `recordings` for a checkpoint written before it stored them."""
     model, meta = checkpoint.load_model(ckpt)
     if emb.record().to_dict() != meta.embeddings:
         raise ValueError(f"{ckpt} was trained with embeddings {meta.embeddings}, not {emb.record().to_dict()}")
@@ -228,9 +239,10 @@ def export_bundle(
                 opset_version=OPSET,
                 dynamo=False,
             )
-    words = frequent_words(emb, n_frequent)
-    np.save(out / "embeddings.npy", emb.table(words).astype(np.float16))
+    words, encoded = _vocabulary(emb, out, n_frequent, encoder)
     files = {name: sha256(out / name) for name in (*GRAPHS, "embeddings.npy")}
+    if encoded:
+        files.update({name: sha256(out / name) for name in (encoded.graph, encoded.tokenizer)})
     manifest = Manifest(
         format_version=FORMAT_VERSION,
         opset=OPSET,
@@ -248,11 +260,39 @@ def export_bundle(
         scenes=scenes,
         initial_posture=posture,
         object_nouns=list(nao.OBJECT_NOUNS),
+        word_encoder=encoded,
         training=meta.run_record(),
         evaluation={},  # add_evaluation fills it
     )
     path = out / "manifest.json"
     _write_manifest(path, manifest)
+    return path
+
+
+def _vocabulary(
+    emb: Embeddings, out: Path, n_frequent: int | None, encoder: bool
+) -> tuple[list[str], WordEncoder | None]:
+    """Write the table (and the word encoder) into `out`: the table's words, the encoder's manifest entry."""
+    encoder = encoder and emb.from_sentence_encoder
+    words = frequent_words(emb, TABLE_WORDS[encoder] if n_frequent is None else n_frequent)
+    with atomic(out / "embeddings.npy") as tmp, open(tmp, "wb") as f:
+        np.save(f, emb.table(words).astype(np.float16))
+    return words, word_encoder.export(emb, out, OPSET) if encoder else None
+
+
+def add_word_encoder(bundle: Path, emb: Embeddings, n_frequent: int | None = None) -> Path:
+    """Give the bundle folder `bundle`, exported before bundles had one, the word encoder of its embeddings
+    `emb` (checked against its record) and a table of `n_frequent` words; its graphs stay as they are."""
+    path = bundle / "manifest.json"
+    manifest = Manifest.from_dict(json.loads(path.read_text()))
+    if manifest.training.get("embeddings") != emb.record().to_dict():
+        raise ValueError(f"{bundle} was trained with embeddings {manifest.training.get('embeddings')}, not {emb.name}")
+    if not emb.from_sentence_encoder:
+        raise ValueError(f"{emb.name} are a fixed table: only the sentence encoder's embeddings have a word encoder")
+    words, encoded = _vocabulary(emb, bundle, n_frequent, True)
+    assert encoded is not None
+    files = {**manifest.files, **{n: sha256(bundle / n) for n in ("embeddings.npy", encoded.graph, encoded.tokenizer)}}
+    _write_manifest(path, dataclasses.replace(manifest, files=files, words=words, word_encoder=encoded))
     return path
 
 
