@@ -173,3 +173,5 @@ def test_ground_counts_a_thesaurus_by_group(tmp_path):
     bad = rprae("ground", "--thesaurus", str(tmp_path / "bad.json"))
     assert bad.returncode == 2 and "groups purple are not this bundle's" in bad.stderr
     assert "give the words to ground" in rprae("ground").stderr
+    separation = rprae("ground", "--separation").stdout
+    assert re.search(r"^\| within a group \| -?[\d.]+ \| -?[\d.]+ \|$", separation, re.M)

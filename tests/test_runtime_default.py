@@ -147,3 +147,10 @@ def test_cli_act_uses_the_default_model():
     assert out.returncode == 0, out.stderr
     result = json.loads(out.stdout)
     assert result["words"] == ["push", "red", "fast"] and len(result["joints"]) == result["steps"]
+
+
+def test_the_retrofit_keeps_the_trained_groups_apart():
+    sep = default.model().separation()
+    after = sep["retrofitted"]
+    assert after["within a group"] > after["between groups, same part of speech"] > after["between parts of speech"]
+    assert set(sep) == {"pre-trained", "retrofitted"}

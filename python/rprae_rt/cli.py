@@ -147,6 +147,13 @@ def _ground(args: argparse.Namespace) -> int:
     from rprae_rt.default import model
 
     m = model(args.bundle)
+    if args.separation:
+        print("| mean cosine, the trained words' mean removed | " + " | ".join(m.separation()) + " |")
+        print("|---|---|---|")
+        rows = list(m.separation().values())
+        for name in rows[0]:
+            print(f"| {name} | " + " | ".join(f"{r[name]:.2f}" for r in rows) + " |")
+        return 0
     if args.thesaurus:
         return _ground_thesaurus(m, args.thesaurus)
     if not args.words:
@@ -228,6 +235,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("words", nargs="*", help="e.g. crimson unhurriedly")
     p.add_argument("--bundle", help="an exported bundle folder; default: the model shipped with rprae")
     p.add_argument("--thesaurus", help="a JSON file of words by group (tests/data/thesaurus.json): how many read right")
+    p.add_argument(
+        "--separation", action="store_true", help="how far apart the trained words' groups are, before and after"
+    )
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.set_defaults(run=_ground)
     p = sub.add_parser("describe", help="describe a trajectory (text matrix or .npy, T x 10) in words")

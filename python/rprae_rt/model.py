@@ -132,6 +132,27 @@ class Model:
             return ()
         return self._ground(words, self._retrofit(self._embed(words)))
 
+    def separation(self) -> dict[str, dict[str, float]]:
+        """How far apart the trained words' synonym groups are, before and after the retrofit layer: the mean
+        cosine (the words' mean removed) of two words of one group, of two groups of one part of speech, and of
+        two groups of different parts of speech."""
+        pretrained = self._embed(self._trained)
+        groups = [self.manifest.groups[w] for w in self._trained]
+        parts = [self.manifest.part_of_speech(g) for g in groups]
+        same_group = np.equal.outer(groups, groups)
+        same_part = np.equal.outer(parts, parts)
+        pairs = {
+            "within a group": same_group & ~np.eye(len(groups), dtype=bool),
+            "between groups, same part of speech": same_part & ~same_group,
+            "between parts of speech": ~same_part,
+        }
+        out = {}
+        for space, vectors in (("pre-trained", pretrained), ("retrofitted", self._retrofit(pretrained))):
+            unit = _unit(vectors - vectors.mean(axis=0))
+            cos = unit @ unit.T
+            out[space] = {name: float(cos[mask].mean()) for name, mask in pairs.items()}
+        return out
+
     def _ground(self, words: list[str], embedded: np.ndarray) -> tuple[Grounding, ...]:
         sims = _unit(embedded - self._centre) @ self._trained_unit.T
         out = []
