@@ -175,3 +175,12 @@ def test_ground_counts_a_thesaurus_by_group(tmp_path):
     assert "give the words to ground" in rprae("ground").stderr
     separation = rprae("ground", "--separation").stdout
     assert re.search(r"^\| within a group \| -?[\d.]+ \| -?[\d.]+ \|$", separation, re.M)
+
+
+@pytest.mark.nao
+def test_ground_held_out_grounds_the_words_a_fold_never_saw(tiny_bundle):
+    res = rprae("ground", "--held-out", "--bundle", str(tiny_bundle[1]))
+    assert res.returncode == 0, res.stderr
+    assert re.search(r"^held-out words nearest a trained word of their own group: \d/8$", res.stdout, re.M)
+    everything = rprae("ground", "--held-out")  # the default model was trained on every word
+    assert everything.returncode == 2 and "none is held out" in everything.stderr

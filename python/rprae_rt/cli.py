@@ -156,6 +156,8 @@ def _ground(args: argparse.Namespace) -> int:
         return 0
     if args.thesaurus:
         return _ground_thesaurus(m, args.thesaurus)
+    if args.held_out:
+        return _ground_held_out(m)
     if not args.words:
         raise ValueError("give the words to ground, or --thesaurus FILE")
     grounding = m.ground(" ".join(args.words))
@@ -192,6 +194,24 @@ def _ground_thesaurus(m: Any, path: str) -> int:
         print(
             f"| {group} | {len(found)} | {own} ({own / len(found):.0%}) | {pos} ({pos / len(found):.0%}) | {encoded} |"
         )
+    return 0
+
+
+def _ground_held_out(m: Any) -> int:
+    """The synonym-table words the bundle was not trained on, each grounded by its nearest trained word alone
+    (the table would give its group): how many land in their own group."""
+    trained = set(m.manifest.trained_words)
+    held_out = [w for w in m.manifest.groups if w not in trained]
+    if not held_out:
+        raise ValueError(f"{m.bundle.path} was trained on every word of its synonym table: none is held out")
+    print("| word | group | nearest trained word | its group | similarity |")
+    print("|---|---|---|---|---|")
+    right = 0
+    for g in m.ground(" ".join(held_out)):
+        truth, found = m.manifest.groups[g.word], m.manifest.groups[g.nearest]
+        right += truth == found
+        print(f"| {g.word} | {truth} | {g.nearest} | {found} | {g.similarity:.2f} |")
+    print(f"\nheld-out words nearest a trained word of their own group: {right}/{len(held_out)}")
     return 0
 
 
@@ -235,6 +255,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("words", nargs="*", help="e.g. crimson unhurriedly")
     p.add_argument("--bundle", help="an exported bundle folder; default: the model shipped with rprae")
     p.add_argument("--thesaurus", help="a JSON file of words by group (tests/data/thesaurus.json): how many read right")
+    p.add_argument(
+        "--held-out",
+        action="store_true",
+        help="the synonym-table words the bundle never saw: is each one's nearest trained word of its group?",
+    )
     p.add_argument(
         "--separation", action="store_true", help="how far apart the trained words' groups are, before and after"
     )

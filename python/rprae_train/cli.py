@@ -352,3 +352,41 @@ def add_word_encoder_command(args: argparse.Namespace) -> int:
     export.add_word_encoder(bundle.path, emb, args.words)
     print(f"bundle: {bundle.path} ({sum(f.stat().st_size for f in bundle.path.iterdir()) / 1e6:.1f} MB)")
     return 0
+
+
+def register_synonyms(sub: Any) -> None:
+    p = sub.add_parser(
+        "synonyms",
+        help="commands made of thesaurus synonyms (1, 2 or 3 words unseen), acted and scored by Metric 3's proxy",
+    )
+    p.add_argument("--thesaurus", required=True, help="a JSON file of words by group, e.g. tests/data/thesaurus.json")
+    p.add_argument("--bundle", help="an exported bundle folder; default: the model shipped with rprae")
+    p.add_argument("--data", help="the NAO dataset (PRAE layout); default $RPRAE_DATA")
+    p.add_argument("--failures", action="store_true", help="also list every command that failed, and why")
+    p.set_defaults(run=_needs_training_tools(synonyms_command))
+
+
+def synonyms_command(args: argparse.Namespace) -> int:
+    from rprae_rt import nao
+    from rprae_rt.default import model
+    from rprae_train import synonyms_check
+
+    m = model(args.bundle)
+    thesaurus = synonyms_check.read_thesaurus(Path(args.thesaurus))
+    outcomes = synonyms_check.run(m, synonyms_check.commands(thesaurus, m.scenes), nao.load(args.data))
+    print(f"{m.bundle.path}: {len(outcomes)} commands over {len(m.scenes)} scenes, {args.thesaurus}")
+    by_count: dict[str, list[Any]] = {}
+    by_parts: dict[str, list[Any]] = {}
+    for o in outcomes:
+        by_count.setdefault(str(len(o.command.replaced)), []).append(o)
+        by_parts.setdefault(", ".join(o.command.replaced) or "none", []).append(o)
+    for title, rows in (("words from the thesaurus", by_count), ("parts of speech from the thesaurus", by_parts)):
+        print(f"\n| {title} | commands | achieved (proxy) | refused |")
+        print("|---|---|---|---|")
+        for name, found in rows.items():
+            achieved, refused = sum(o.achieved for o in found), sum(o.refused is not None for o in found)
+            print(f"| {name} | {len(found)} | {achieved / len(found):.1%} | {refused / len(found):.1%} |")
+    for o in outcomes if args.failures else []:
+        if not o.achieved:
+            print(f"  {o.command.text!r} in {o.command.scene}: {o.refused or 'acted, not achieved'}")
+    return 0

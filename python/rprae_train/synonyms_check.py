@@ -1,0 +1,89 @@
+"""Acting on words outside the data: commands made of thesaurus synonyms, scored by Metric 3's proxy.
+
+For every scene of the bundle, verb, color in the scene and speed (72 commands of the base words), each
+non-empty set of parts of speech is replaced by thesaurus words of the same groups (the i-th command of a
+set takes the i-th word of each replaced group, cycling, until every word of the longest group was used).
+A command is achieved when `act()` reads it and its trajectory's DTW-nearest recording has the commanded
+verb and arm and its length the commanded speed (rprae_train.metrics); a refused command is a failure.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+from rprae_rt.model import Model
+from rprae_rt.nao import Recording
+from rprae_train import metrics
+from rprae_train.synonyms import GROUPS, PARTS_OF_SPEECH
+
+
+@dataclass(frozen=True)
+class Command:
+    text: str
+    scene: tuple[str, str]
+    groups: tuple[str, str, str]  # verb, color, speed
+    replaced: tuple[str, ...]  # the parts of speech whose word is a thesaurus word
+
+
+@dataclass(frozen=True)
+class Outcome:
+    command: Command
+    achieved: bool
+    refused: str | None  # act()'s error, when it refused the command
+
+
+def read_thesaurus(path: Path) -> dict[str, list[str]]:
+    """{"groups": {group: [word, ...] or {word: why}}} -> group -> its words, every group one of Table I's."""
+    try:
+        groups = json.loads(path.read_text())["groups"]
+        out = {str(g): [str(w) for w in ws] for g, ws in groups.items()}
+    except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
+        raise ValueError(f"{path}: not a thesaurus file with a 'groups' object of word lists ({e})") from None
+    stray = sorted(set(out) - set(GROUPS))
+    if stray or not all(out.values()):
+        raise ValueError(f"{path}: every group must be one of Table I's with at least one word (got {stray or out})")
+    return out
+
+
+def commands(thesaurus: dict[str, list[str]], scenes: list[tuple[str, str]]) -> list[Command]:
+    parts = list(PARTS_OF_SPEECH)
+    out = []
+    for scene in scenes:
+        for verb, color, speed in itertools.product(PARTS_OF_SPEECH["verb"], scene, PARTS_OF_SPEECH["adverb"]):
+            groups = (verb, color, speed)
+            for k in range(len(parts) + 1):
+                for replaced in itertools.combinations(range(len(parts)), k):
+                    missing = [groups[i] for i in replaced if groups[i] not in thesaurus]
+                    if missing:
+                        continue
+                    n = max((len(thesaurus[groups[i]]) for i in replaced), default=1)
+                    for j in range(n):
+                        words = [
+                            thesaurus[g][j % len(thesaurus[g])] if i in replaced else GROUPS[g][0]
+                            for i, g in enumerate(groups)
+                        ]
+                        out.append(Command(" ".join(words), scene, groups, tuple(parts[i] for i in replaced)))
+    return out
+
+
+def run(model: Model, todo: list[Command], recordings: list[Recording]) -> list[Outcome]:
+    """Each command acted by `model` and scored against all `recordings`."""
+    acted, refused = [], {}
+    for c in todo:
+        try:
+            acted.append((c, model.act(c.text, c.scene).joints))
+        except ValueError as e:
+            refused[c] = str(e)
+    nearest = metrics.nearest_patterns(
+        [j for _, j in acted], [r.joints for r in recordings], [r.pattern for r in recordings]
+    )
+    scored = {
+        c: metrics.proxy_achieved(
+            int(p), len(j), c.groups[0], metrics.instructed_arm(c.groups[1], *c.scene), c.groups[2]
+        )
+        for (c, j), p in zip(acted, nearest)
+    }
+    return [Outcome(c, scored.get(c, False), refused.get(c)) for c in todo]
