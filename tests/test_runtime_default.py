@@ -44,10 +44,21 @@ def test_a_command_with_words_never_paired_with_actions_is_grounded():
     assert [g.word for g in a.grounding] == ["thrust", "cardinal", "swiftly"] and all(
         g.nearest in trained for g in a.grounding
     )
-    unknown = rprae_rt.act(
-        "shove crimson swiftly", scene=("red", "green")
-    )  # crimson: outside Table I, in the embeddings table
-    assert [default.model().manifest.groups[g.nearest] for g in unknown.grounding] == ["push", "red", "fast"]
+    scarlet = rprae_rt.act("shove scarlet swiftly", scene=("red", "green"))  # outside Table I, in the table
+    assert [default.model().manifest.groups[g.nearest] for g in scarlet.grounding] == ["push", "red", "fast"]
+
+
+def test_a_weakly_grounded_word_is_refused_with_its_best_guesses_unless_not_strict():
+    threshold = default.model().manifest.refusal.threshold
+    with pytest.raises(ValueError, match=r"'shove crimson swiftly' is refused: .* read 'crimson' at similarity 0\.5"):
+        rprae_rt.act("shove crimson swiftly", scene=("red", "green"))
+    guessed = rprae_rt.act("shove crimson swiftly", scene=("red", "green"), strict=False)
+    crimson = guessed.grounding[1]
+    assert (
+        crimson.similarity < threshold and crimson.group == "red" and crimson.guesses[0] == ("red", crimson.similarity)
+    )
+    assert len({default.model().manifest.groups[w] for w, _ in crimson.guesses}) == 3
+    assert rprae_rt.act("shove reddish swiftly", scene=("red", "green")).words[1] == "reddish"  # Table I: never weak
 
 
 def test_a_word_that_reads_as_a_part_of_speech_already_given_is_refused_naming_how_each_word_read():

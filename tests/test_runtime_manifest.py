@@ -41,6 +41,11 @@ def test_object_nouns_are_optional_for_older_bundles():
     assert "cube" in Manifest.from_dict(SHIPPED).object_nouns
 
 
+def test_a_refusal_threshold_is_optional():
+    assert Manifest.from_dict(edited("refusal", None)).refusal is None
+    assert -1.0 <= Manifest.from_dict(SHIPPED).refusal.threshold <= 1.0
+
+
 def test_a_word_encoder_is_optional_and_names_two_of_the_files():
     assert Manifest.from_dict(edited("word_encoder", None)).word_encoder is None
     encoder = Manifest.from_dict(SHIPPED).word_encoder
@@ -91,6 +96,9 @@ def test_a_word_encoder_is_optional_and_names_two_of_the_files():
         ("word_encoder:tokenizer", None, "word_encoder: missing tokenizer"),
         ("word_encoder:graph", "other.onnx", "word_encoder: 'other.onnx' is not one of the files"),
         ("word_encoder:source", "", r"word_encoder.source must be a non-empty string"),
+        ("refusal:threshold", 2, r"refusal.threshold must be a cosine in \[-1, 1\], got 2"),
+        ("refusal:threshold", "0.5", r"refusal.threshold must be a cosine"),
+        ("refusal:chosen_on", None, "refusal must be an object with threshold and chosen_on"),
     ],
 )
 def test_a_bad_field_is_named(path, value, message):

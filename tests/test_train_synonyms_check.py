@@ -59,4 +59,4 @@ def test_the_command_prints_the_achieved_share_by_number_of_thesaurus_words(nao_
         timeout=300,
     )
     assert res.returncode == 0, res.stderr
-    assert "| 0 | 72 | 100.0% | 0.0% |" in res.stdout and "| 1 | 36 |" in res.stdout
+    assert "| 0 | 72 | 100.0% | 0.0% | 0.0% |" in res.stdout and "| 1 | 36 |" in res.stdout

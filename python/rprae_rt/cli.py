@@ -68,7 +68,7 @@ def _act(args: argparse.Namespace) -> int:
 
     if args.plot:
         _check_plot_path(args.plot)
-    action = act(args.text, scene=args.scene, bundle=args.bundle)
+    action = act(args.text, scene=args.scene, bundle=args.bundle, strict=not args.no_strict)
     moves = _arm_motion(action.joints)
     if args.json:
         print(
@@ -250,6 +250,9 @@ def main(argv: list[str] | None = None) -> int:
     )
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.add_argument("--plot", help="also plot the joints to this PNG")
+    p.add_argument(
+        "--no-strict", action="store_true", help="act on a word the bundle would refuse as too weakly grounded"
+    )
     p.set_defaults(run=_act)
     p = sub.add_parser("ground", help="how the model reads words: each one's synonym group, nearest trained word")
     p.add_argument("words", nargs="*", help="e.g. crimson unhurriedly")

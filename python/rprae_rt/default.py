@@ -32,13 +32,13 @@ def model(bundle: BundleLike = None) -> Model:
         return _loaded[path]
 
 
-def act(text: str, scene: Scene = ("red", "yellow"), bundle: BundleLike = None) -> Action:
+def act(text: str, scene: Scene = ("red", "yellow"), bundle: BundleLike = None, strict: bool = True) -> Action:
     """A command like "push red fast" -> Action (joints (T, 10) float32, normalized units; steps; words; grounding).
 
     `scene` is (left cube color, right cube color), one of the bundle's scenes,
-    or 10 raw image features.
+    or 10 raw image features. `strict=False` acts on a word the bundle would refuse as too weakly grounded.
     """
-    return model(bundle).act(text, scene)
+    return model(bundle).act(text, scene, strict)
 
 
 def describe(joints: Any, scene: Scene = ("red", "yellow"), bundle: BundleLike = None) -> str:

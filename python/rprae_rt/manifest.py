@@ -14,7 +14,13 @@ from typing import Any
 FORMAT_VERSION = 2
 N_JOINTS = 10  # NAO: both arms' joint angles, also the length of an image feature vector
 _SHA256 = re.compile(r"[0-9a-f]{64}")
-_OPTIONAL = ("object_nouns", "word_encoder", "training", "evaluation")  # absent from older bundles of this format
+_OPTIONAL = (
+    "object_nouns",
+    "word_encoder",
+    "refusal",
+    "training",
+    "evaluation",
+)  # absent from older bundles of this format
 
 
 class ManifestError(ValueError):
@@ -44,6 +50,23 @@ class WordEncoder:
 
 
 @dataclass(frozen=True)
+class Refusal:
+    """Below `threshold`, a word outside the synonym table is grounded too weakly to act on."""
+
+    threshold: float  # on Grounding.similarity, in [-1, 1]
+    chosen_on: str  # how, in words (which held-out words, what it keeps and refuses)
+
+    @classmethod
+    def from_dict(cls, d: Any) -> Refusal:
+        if not isinstance(d, dict) or set(d) != {"threshold", "chosen_on"}:
+            raise ManifestError(f"refusal must be an object with threshold and chosen_on, got {_short(d)}")
+        t = d["threshold"]
+        if isinstance(t, bool) or not isinstance(t, (int, float)) or not -1.0 <= t <= 1.0:
+            raise ManifestError(f"refusal.threshold must be a cosine in [-1, 1], got {t!r}")
+        return cls(float(t), _string(d["chosen_on"], "refusal.chosen_on"))
+
+
+@dataclass(frozen=True)
 class Manifest:
     format_version: int
     opset: int
@@ -62,6 +85,7 @@ class Manifest:
     initial_posture: list[float]  # (10,) normalized joint angles
     object_nouns: list[str] = field(default_factory=list)  # what a command may call the object; ignored in reading
     word_encoder: WordEncoder | None = None  # without one, a command may only use the words of the table
+    refusal: Refusal | None = None  # without one, act() acts on any grounding
     training: dict[str, Any] = field(default_factory=dict)
     evaluation: dict[str, Any] = field(default_factory=dict)
 
@@ -111,6 +135,7 @@ class Manifest:
             initial_posture=_floats(d, "initial_posture", N_JOINTS),
             object_nouns=_strings(d, "object_nouns", unique=True, empty=True) if "object_nouns" in d else [],
             word_encoder=None if d.get("word_encoder") is None else WordEncoder.from_dict(d["word_encoder"], files),
+            refusal=None if d.get("refusal") is None else Refusal.from_dict(d["refusal"]),
             training=_mapping(d, "training", _string, lambda v, n: v) if "training" in d else {},
             evaluation=_mapping(d, "evaluation", _string, lambda v, n: v) if "evaluation" in d else {},
         )

@@ -159,17 +159,32 @@ class Model:
         for w, s in zip(words, sims):
             nearest = self._trained[int(s.argmax())]
             group, pos = self._reads_as.get(w) or self._reads_as[nearest]
-            out.append(Grounding(w, group, pos, nearest, float(s.max()), w in self._reads_as, w not in self._index))
+            table_word = w in self._reads_as  # its group is known: no guesses needed
+            guesses = () if table_word else self._guesses(s)
+            out.append(Grounding(w, group, pos, nearest, float(s.max()), table_word, w not in self._index, guesses))
         return tuple(out)
 
-    def act(self, text: str, scene: Scene = ("red", "yellow")) -> Action:
+    def _guesses(self, sims: np.ndarray, n: int = 3) -> tuple[tuple[str, float], ...]:
+        """The nearest trained word of each of the n nearest groups, with its similarity."""
+        out: dict[str, tuple[str, float]] = {}
+        for k in np.argsort(-sims):
+            word = self._trained[int(k)]
+            out.setdefault(self.manifest.groups[word], (word, float(sims[k])))
+            if len(out) == n:
+                break
+        return tuple(out.values())
+
+    def act(self, text: str, scene: Scene = ("red", "yellow"), strict: bool = True) -> Action:
         """A command like "push red fast" or "please slide the yellow cube slowly" -> the trajectory
-        the model generates in `scene`. Words are read by meaning in any order (rprae_rt.reading)."""
+        the model generates in `scene`. Words are read by meaning in any order (rprae_rt.reading). With
+        `strict`, a word grounded below the bundle's refusal threshold is refused rather than guessed."""
         image = self._image(scene)
         words, ignored = self._read(text)
         embedded = self._retrofit(np.concatenate([self._bos[None], self._embed(words)]))  # row by row
         grounding = self._ground(words, embedded[1:])
         roles = reading.assign(grounding, self._slots, text)
+        if strict and self.manifest.refusal is not None:
+            reading.refuse_weak(roles, self.manifest.refusal.threshold, text)
         if isinstance(scene, tuple) and isinstance(scene[0], str):
             color = next(g for g in roles if g.group in self.manifest.colors)
             if color.group not in scene:

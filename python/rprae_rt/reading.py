@@ -36,6 +36,11 @@ class Grounding:
     similarity: float  # cosine to `nearest` once the trained words' mean is removed, in [-1, 1]
     in_table: bool  # the word is one of the bundle's synonym-table words: its group is the table's
     encoded: bool = False  # the word's vector came from the bundle's word encoder: its embeddings table lacks it
+    guesses: tuple[tuple[str, float], ...] = ()  # outside the table: the nearest trained word of 3 groups, similarity
+
+    def weak(self, threshold: float) -> bool:
+        """Grounded too weakly to act on: outside the synonym table and below `threshold`."""
+        return not self.in_table and self.similarity < threshold
 
     def why(self) -> str:
         """How the word was read, e.g. "'crimson' -> red (nearest trained word 'scarlet', similarity 0.62)"."""
@@ -79,3 +84,19 @@ def assign(grounding: Sequence[Grounding], parts_of_speech: Sequence[str], text:
     if missing:
         raise ValueError(f"{text!r} gives no {' and no '.join(missing)}. Read: {read}")
     return tuple(by_part[p][0] for p in parts_of_speech)
+
+
+def refuse_weak(roles: Sequence[Grounding], threshold: float, text: str) -> None:
+    """ValueError naming each word of `roles` grounded below `threshold`, with its best guesses."""
+    weak = [g for g in roles if g.weak(threshold)]
+    if weak:
+        said = "; ".join(
+            f"{g.word!r} at similarity {g.similarity:.2f} (best guesses: "
+            + ", ".join(f"{w!r} {s:.2f}" for w, s in g.guesses)
+            + ")"
+            for g in weak
+        )
+        raise ValueError(
+            f"{text!r} is refused: the bundle acts on a word outside its synonym table only from similarity "
+            f"{threshold:.2f}, and read {said}; act(..., strict=False) acts on the nearest guess"
+        )

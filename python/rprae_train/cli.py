@@ -381,12 +381,45 @@ def synonyms_command(args: argparse.Namespace) -> int:
         by_count.setdefault(str(len(o.command.replaced)), []).append(o)
         by_parts.setdefault(", ".join(o.command.replaced) or "none", []).append(o)
     for title, rows in (("words from the thesaurus", by_count), ("parts of speech from the thesaurus", by_parts)):
-        print(f"\n| {title} | commands | achieved (proxy) | refused |")
-        print("|---|---|---|---|")
+        print(f"\n| {title} | commands | achieved (proxy) | refused | acted wrong |")
+        print("|---|---|---|---|---|")
         for name, found in rows.items():
             achieved, refused = sum(o.achieved for o in found), sum(o.refused is not None for o in found)
-            print(f"| {name} | {len(found)} | {achieved / len(found):.1%} | {refused / len(found):.1%} |")
+            wrong = len(found) - achieved - refused
+            print(
+                f"| {name} | {len(found)} | {achieved / len(found):.1%} | {refused / len(found):.1%} "
+                f"| {wrong / len(found):.1%} |"
+            )
     for o in outcomes if args.failures else []:
         if not o.achieved:
             print(f"  {o.command.text!r} in {o.command.scene}: {o.refused or 'acted, not achieved'}")
+    return 0
+
+
+def register_set_threshold(sub: Any) -> None:
+    p = sub.add_parser(
+        "set-threshold",
+        help="a bundle's refusal threshold, chosen on the held-out Table I words of fold bundles of its recipe",
+    )
+    p.add_argument("bundle", help="the bundle folder whose manifest gets the threshold")
+    p.add_argument(
+        "--from", dest="folds", nargs="+", required=True, help="bundle folders of the same recipe on folds 1-5"
+    )
+    p.set_defaults(run=_needs_training_tools(set_threshold_command))
+
+
+def set_threshold_command(args: argparse.Namespace) -> int:
+    import rprae_rt
+    from rprae_rt.manifest import Refusal
+    from rprae_train import refusal
+
+    samples = []
+    for folder in args.folds:
+        fold = rprae_rt.load(folder)
+        if not set(fold.manifest.groups) - set(fold.manifest.trained_words):
+            raise ValueError(f"{folder} was trained on every Table I word: give bundles of folds 1-5")
+        samples += refusal.held_out(fold)
+    threshold, chosen_on = refusal.choose(samples)
+    refusal.set_threshold(Path(args.bundle), Refusal(threshold, chosen_on))
+    print(f"{args.bundle}: refusal threshold {threshold:.4f} ({chosen_on})")
     return 0

@@ -1,0 +1,63 @@
+"""A bundle's refusal threshold, chosen on the Table I words that models of the same recipe never saw.
+
+Each fold's bundle grounds its held-out words by their nearest trained word (the synonym table would give
+their group, so it is not asked); a grounding is right when that word is of the held-out word's group. The
+threshold is the similarity that keeps the most right groundings and refuses the most wrong ones (the
+largest sum of both shares, Youden's J; of equal ones the lowest, which acts more), halfway between two
+observed similarities.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+from rprae_rt._files import write_text
+from rprae_rt.manifest import Manifest, Refusal
+from rprae_rt.model import Model
+
+
+@dataclass(frozen=True)
+class Sample:
+    word: str
+    similarity: float
+    right: bool
+
+
+def held_out(model: Model) -> list[Sample]:
+    """The synonym-table words `model` was not trained on, each grounded by its nearest trained word."""
+    groups, trained = model.manifest.groups, set(model.manifest.trained_words)
+    words = [w for w in groups if w not in trained]
+    return [Sample(g.word, g.similarity, groups[g.nearest] == groups[g.word]) for g in model.ground(" ".join(words))]
+
+
+def choose(samples: list[Sample]) -> tuple[float, str]:
+    """(threshold, how it was chosen, in words) for samples with right and wrong groundings."""
+    right = sorted(s.similarity for s in samples if s.right)
+    wrong = sorted(s.similarity for s in samples if not s.right)
+    if not right or not wrong:
+        raise ValueError(
+            f"choosing a threshold needs right and wrong groundings: {len(right)} right, {len(wrong)} wrong"
+        )
+    values = sorted({s.similarity for s in samples})
+    candidates = [values[0] - 1e-3] + [(a + b) / 2 for a, b in zip(values, values[1:])]
+
+    def score(t: float) -> float:
+        return sum(s >= t for s in right) / len(right) + sum(s < t for s in wrong) / len(wrong)
+
+    best = max(candidates, key=score)
+    kept, refused = sum(s >= best for s in right), sum(s < best for s in wrong)
+    return round(best, 4), (
+        f"{len(samples)} held-out Table I words grounded by models of this recipe that never saw them: "
+        f"keeps {kept} of {len(right)} right groundings, refuses {refused} of {len(wrong)} wrong ones"
+    )
+
+
+def set_threshold(bundle: Path, refusal: Refusal) -> None:
+    """Write `refusal` into the manifest of the bundle folder `bundle` (atomically; nothing else changes)."""
+    path = bundle / "manifest.json"
+    manifest = Manifest.from_dict(json.loads(path.read_text()))
+    updated = dataclasses.replace(manifest, refusal=refusal)
+    write_text(path, json.dumps(updated.to_dict(), indent=1, allow_nan=False))
