@@ -282,7 +282,9 @@ def _vocabulary(
 
 def add_word_encoder(bundle: Path, emb: Embeddings, n_frequent: int | None = None) -> Path:
     """Give the bundle folder `bundle`, exported before bundles had one, the word encoder of its embeddings
-    `emb` (checked against its record) and a table of `n_frequent` words; its graphs stay as they are."""
+    `emb` (checked against its record) and a table of `n_frequent` words; its graphs stay as they are.
+    The manifest is written last: a crash before it leaves a bundle that fails its checksums, and the
+    same call again completes it."""
     path = bundle / "manifest.json"
     manifest = Manifest.from_dict(json.loads(path.read_text()))
     if manifest.training.get("embeddings") != emb.record().to_dict():
