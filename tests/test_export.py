@@ -158,7 +158,10 @@ def test_a_bundle_exported_without_the_encoder_can_be_given_it(sentence_encoder_
     export.export_bundle(ckpt, emb, None, tmp_path / "b", encoder=False)
     before = read(tmp_path / "b").manifest
     assert before.word_encoder is None and len(before.words) == 340
-    export.add_word_encoder(tmp_path / "b", emb, n_frequent=100)
+    export._vocabulary(emb, tmp_path / "b", 100, True)  # as if the call had crashed before its manifest
+    with pytest.raises(ValueError, match="sha256 does not match"):
+        read(tmp_path / "b")
+    export.add_word_encoder(tmp_path / "b", emb, n_frequent=100)  # the same call again completes it
     after = read(tmp_path / "b").manifest  # every checksum holds
     assert after.word_encoder is not None and after.words == before.words[:140]
     assert {k: v for k, v in after.files.items() if k in before.files and k != "embeddings.npy"} == {
