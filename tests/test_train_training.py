@@ -47,6 +47,11 @@ def test_algorithm_1_schedule():
     assert all(train.updates(i, cfg, False) == (True, False) for i in range(50))  # PRAE
     joint = config.TrainConfig(schedule="joint")
     assert all(train.updates(i, joint, True) == (True, True) for i in range(50))
+    switched = config.TrainConfig(n_ini=1, n_ch=100, joint_from=250)
+    assert all(train.updates(i, switched, True) == train.updates(i, cfg, True) for i in range(250))
+    assert all(train.updates(i, switched, True) == (True, True) for i in range(250, 402))
+    with pytest.raises(ValueError, match="joint_from needs the alternate schedule"):
+        config.TrainConfig(schedule="joint", joint_from=10)
 
 
 def snapshot(module: torch.nn.Module) -> list[torch.Tensor]:

@@ -76,6 +76,12 @@ def register_train(sub: Any) -> None:
     p.add_argument(
         "--schedule", choices=["alternate", "joint"], help="alternate: Algorithm 1 (default); joint: the ablation"
     )
+    p.add_argument(
+        "--joint-from",
+        type=int,
+        metavar="N",
+        help="an experiment: Algorithm 1 until iteration N, then every part updated at every iteration",
+    )
     p.add_argument("--threads", type=positive, help="torch threads (default 1)")
     p.add_argument("--device", default="cpu", help="cpu (default), cuda or cuda:N; a run resumes on any device")
     p.add_argument("--checkpoint-every", type=positive, help="iterations between checkpoints")
@@ -115,7 +121,7 @@ def train_command(args: argparse.Namespace) -> int:
     emb = embeddings.load(args.embeddings, format=args.embeddings_format)
     overrides = {
         k: getattr(args, k)
-        for k in ("iterations", "schedule", "threads", "checkpoint_every", "retrofit_noise", "grad_clip")
+        for k in ("iterations", "schedule", "joint_from", "threads", "checkpoint_every", "retrofit_noise", "grad_clip")
         if getattr(args, k) is not None
     }
     if args.retrofit_noise_on is not None:

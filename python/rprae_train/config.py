@@ -84,6 +84,9 @@ class TrainConfig:
     n_ini: int = 1  # Algorithm 1: autoencoders only for the first n_ini iterations
     n_ch: int = 100  # then switch between retrofit and autoencoders every n_ch iterations
     schedule: Schedule = "alternate"
+    # An experiment: from this iteration on, the alternate schedule updates everything at once (None: never).
+    # The joint schedule generalizes better to unseen words but can lose the color from the start (the ablation).
+    joint_from: int | None = None
     # Noise on the retrofit layer's input, a fraction of each word's distance to the nearest other
     # group (rprae_train.noise); 0 is the paper.
     retrofit_noise: float = 0.0
@@ -102,6 +105,11 @@ class TrainConfig:
         for name in ("iterations", "batch", "n_ch", "checkpoint_every", "threads"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be at least 1, got {getattr(self, name)}")
+        if self.joint_from is not None and (self.joint_from < 0 or self.schedule != "alternate"):
+            raise ValueError(
+                f"joint_from needs the alternate schedule and an iteration >= 0, got {self.joint_from!r} with "
+                f"schedule {self.schedule!r}"
+            )
         if not 0.0 <= self.grad_clip < float("inf"):
             raise ValueError(f"grad_clip must be a finite number >= 0 (0: off), got {self.grad_clip!r}")
         if not 0.0 <= self.retrofit_noise < float("inf"):

@@ -4,7 +4,8 @@ Algorithm 1: on iteration i the autoencoders are updated when
 ``i < n_ini or int((i - n_ini) / n_ch) % 2 == 1``, else the retrofit layer,
 each by its own Adam optimizer so that a frozen part does not move through
 momentum. PRAE (no retrofit) updates the autoencoders on every iteration;
-the "joint" schedule (an ablation) updates both on every iteration.
+the "joint" schedule (an ablation) updates both on every iteration, and
+`joint_from` switches Algorithm 1 to it from that iteration on.
 """
 
 from __future__ import annotations
@@ -38,7 +39,7 @@ def updates(i: int, cfg: TrainConfig, has_retrofit: bool) -> tuple[bool, bool]:
     """(autoencoders, retrofit): which parts iteration i updates."""
     if not has_retrofit:
         return True, False
-    if cfg.schedule == "joint":
+    if cfg.schedule == "joint" or (cfg.joint_from is not None and i >= cfg.joint_from):
         return True, True
     ae = i < cfg.n_ini or int((i - cfg.n_ini) / cfg.n_ch) % 2 == 1
     return ae, not ae
