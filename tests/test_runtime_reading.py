@@ -77,3 +77,17 @@ def test_a_missing_or_doubled_part_of_speech_is_refused_saying_how_each_word_rea
         reading.assign([*doubled, g("fast", "fast", "adverb")][::-1], PARTS, "fast maroon red push")
     with pytest.raises(ValueError, match="gives no verb and no adjective and no adverb. Read: no word that carries"):
         reading.assign([], PARTS, "the the the")
+
+
+def test_a_thesaurus_file_is_read_by_group_and_a_bad_one_is_named(tmp_path):
+    groups = ("push", "red")
+    (tmp_path / "t.json").write_text('{"source": "x", "groups": {"push": {"nudge": "why"}, "red": ["crimson"]}}')
+    assert reading.thesaurus(tmp_path / "t.json", groups) == {"push": ["nudge"], "red": ["crimson"]}
+    for text, message in [
+        ("[1]", "not a thesaurus file"),
+        ('{"groups": {"purple": ["violet"]}}', "groups purple are not this bundle's"),
+        ('{"groups": {"red": []}}', "group red has no words"),
+    ]:
+        (tmp_path / "t.json").write_text(text)
+        with pytest.raises(ValueError, match=message):
+            reading.thesaurus(tmp_path / "t.json", groups)

@@ -37,17 +37,6 @@ def test_the_base_words_are_achieved_and_a_refusal_is_a_failure(nao_behaviors):
     assert not outcome.achieved and "not in the scene" in outcome.refused
 
 
-def test_a_bad_thesaurus_is_named(tmp_path):
-    for text, message in [
-        ("[1]", "not a thesaurus file"),
-        ('{"groups": {"purple": ["violet"]}}', "every group must be one of Table I's"),
-        ('{"groups": {"red": []}}', "with at least one word"),
-    ]:
-        (tmp_path / "t.json").write_text(text)
-        with pytest.raises(ValueError, match=message):
-            synonyms_check.read_thesaurus(tmp_path / "t.json")
-
-
 @pytest.mark.nao
 def test_the_command_prints_the_achieved_share_by_number_of_thesaurus_words(nao_data, tmp_path):
     (tmp_path / "t.json").write_text(json.dumps({"groups": {"fast": ["rapidly"]}}))  # a Table I word: trained on

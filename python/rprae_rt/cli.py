@@ -169,19 +169,14 @@ def _ground(args: argparse.Namespace) -> int:
 
 
 def _ground_thesaurus(m: Any, path: str) -> int:
-    """How many words of each group of a thesaurus file ({"groups": {group: [word, ...] or {word: why}}})
-    the bundle grounds in that group, and in its part of speech."""
-    import json
+    """How many words of each group of a thesaurus file the bundle grounds in that group, and in its part of
+    speech."""
+    from pathlib import Path
 
-    try:
-        groups = json.loads(open(path).read())["groups"]
-        expected = {str(w): str(g) for g, ws in groups.items() for w in ws}
-    except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
-        raise ValueError(f"{path}: not a thesaurus file with a 'groups' object of word lists ({e})") from None
-    known = {g for gs in m.manifest.parts_of_speech.values() for g in gs}
-    stray = sorted({g for g in expected.values() if g not in known})
-    if stray:
-        raise ValueError(f"{path}: groups {', '.join(stray)} are not this bundle's")
+    from rprae_rt import reading
+
+    groups = reading.thesaurus(Path(path), [g for gs in m.manifest.parts_of_speech.values() for g in gs])
+    expected = {w: g for g, ws in groups.items() for w in ws}
     grounding = m.ground(" ".join(expected))
     print("| group | words | own group | own part of speech | embedded by the word encoder |")
     print("|---|---|---|---|---|")

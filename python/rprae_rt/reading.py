@@ -9,8 +9,9 @@ speech, or it is refused with a message that says how each word was read.
 
 from __future__ import annotations
 
+import json
 import re
-from collections.abc import Iterable, Sequence
+from collections.abc import Collection, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -100,3 +101,20 @@ def refuse_weak(roles: Sequence[Grounding], threshold: float, text: str) -> None
             f"{text!r} is refused: the bundle acts on a word outside its synonym table only from similarity "
             f"{threshold:.2f}, and read {said}; act(..., strict=False) acts on the nearest guess"
         )
+
+
+def thesaurus(path: Path, groups: Collection[str]) -> dict[str, list[str]]:
+    """A thesaurus file ({"groups": {group: [word, ...] or {word: why}}}, e.g. tests/data/thesaurus.json) ->
+    group -> its words; ValueError when it is not one, or names a group outside `groups`."""
+    try:
+        parsed = json.loads(path.read_text())["groups"]
+        out = {str(g): [str(w) for w in ws] for g, ws in parsed.items()}
+    except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
+        raise ValueError(f"{path}: not a thesaurus file with a 'groups' object of word lists ({e})") from None
+    stray = sorted(set(out) - set(groups))
+    if stray:
+        raise ValueError(f"{path}: groups {', '.join(stray)} are not this bundle's")
+    empty = [g for g, ws in out.items() if not ws]
+    if empty:
+        raise ValueError(f"{path}: group {empty[0]} has no words")
+    return out

@@ -373,12 +373,13 @@ def register_synonyms(sub: Any) -> None:
 
 
 def synonyms_command(args: argparse.Namespace) -> int:
-    from rprae_rt import nao
+    from rprae_rt import nao, reading
     from rprae_rt.default import model
     from rprae_train import synonyms_check
+    from rprae_train.synonyms import GROUPS
 
     m = model(args.bundle)
-    thesaurus = synonyms_check.read_thesaurus(Path(args.thesaurus))
+    thesaurus = reading.thesaurus(Path(args.thesaurus), GROUPS)
     outcomes = synonyms_check.run(m, synonyms_check.commands(thesaurus, m.scenes), nao.load(args.data))
     print(f"{m.bundle.path}: {len(outcomes)} commands over {len(m.scenes)} scenes, {args.thesaurus}")
     by_count: dict[str, list[Any]] = {}

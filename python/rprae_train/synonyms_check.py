@@ -10,9 +10,7 @@ verb and arm and its length the commanded speed (rprae_train.metrics); a refused
 from __future__ import annotations
 
 import itertools
-import json
 from dataclasses import dataclass
-from pathlib import Path
 
 from rprae_rt.model import Model
 from rprae_rt.nao import Recording
@@ -33,19 +31,6 @@ class Outcome:
     command: Command
     achieved: bool
     refused: str | None  # act()'s error, when it refused the command
-
-
-def read_thesaurus(path: Path) -> dict[str, list[str]]:
-    """{"groups": {group: [word, ...] or {word: why}}} -> group -> its words, every group one of Table I's."""
-    try:
-        groups = json.loads(path.read_text())["groups"]
-        out = {str(g): [str(w) for w in ws] for g, ws in groups.items()}
-    except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
-        raise ValueError(f"{path}: not a thesaurus file with a 'groups' object of word lists ({e})") from None
-    stray = sorted(set(out) - set(GROUPS))
-    if stray or not all(out.values()):
-        raise ValueError(f"{path}: every group must be one of Table I's with at least one word (got {stray or out})")
-    return out
 
 
 def commands(thesaurus: dict[str, list[str]], scenes: list[tuple[str, str]]) -> list[Command]:
