@@ -21,7 +21,7 @@ import numpy as np
 from rprae_rt import _arrays
 from rprae_rt.manifest import FORMAT_VERSION, Manifest, ManifestError
 
-__all__ = ["FORMAT_VERSION", "GRAPHS", "Bundle", "read", "sha256"]
+__all__ = ["FORMAT_VERSION", "GRAPHS", "Bundle", "read", "read_manifest", "sha256"]
 
 GRAPHS = (
     "retrofit.onnx",
@@ -60,7 +60,7 @@ def read(path: str | os.PathLike[str]) -> Bundle:
     manifest_path = root / "manifest.json"
     if not manifest_path.is_file():
         raise FileNotFoundError(f"no bundle at {root}: {manifest_path} is missing")
-    manifest = _manifest(manifest_path)
+    manifest = read_manifest(manifest_path)
     for name in (*GRAPHS, EMBEDDINGS):
         if name not in manifest.files:
             raise ValueError(f"{manifest_path}: lists no {name}")
@@ -71,7 +71,8 @@ def read(path: str | os.PathLike[str]) -> Bundle:
     return Bundle(root, manifest, _embeddings(root / EMBEDDINGS, manifest))
 
 
-def _manifest(path: Path) -> Manifest:
+def read_manifest(path: Path) -> Manifest:
+    """The manifest.json at `path`, checked field by field (not the files it lists: see `read`)."""
     try:
         parsed = json.loads(path.read_text())
     except (json.JSONDecodeError, UnicodeDecodeError) as e:

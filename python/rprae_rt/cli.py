@@ -148,9 +148,10 @@ def _ground(args: argparse.Namespace) -> int:
 
     m = model(args.bundle)
     if args.separation:
-        print("| mean cosine, the trained words' mean removed | " + " | ".join(m.separation()) + " |")
+        separation = m.separation()
+        print("| mean cosine, the trained words' mean removed | " + " | ".join(separation) + " |")
         print("|---|---|---|")
-        rows = list(m.separation().values())
+        rows = list(separation.values())
         for name in rows[0]:
             print(f"| {name} | " + " | ".join(f"{r[name]:.2f}" for r in rows) + " |")
         return 0
@@ -195,18 +196,15 @@ def _ground_thesaurus(m: Any, path: str) -> int:
 def _ground_held_out(m: Any) -> int:
     """The synonym-table words the bundle was not trained on, each grounded by its nearest trained word alone
     (the table would give its group): how many land in their own group."""
-    trained = set(m.manifest.trained_words)
-    held_out = [w for w in m.manifest.groups if w not in trained]
-    if not held_out:
-        raise ValueError(f"{m.bundle.path} was trained on every word of its synonym table: none is held out")
+    grounding = m.held_out()
     print("| word | group | nearest trained word | its group | similarity |")
     print("|---|---|---|---|---|")
     right = 0
-    for g in m.ground(" ".join(held_out)):
+    for g in grounding:
         truth, found = m.manifest.groups[g.word], m.manifest.groups[g.nearest]
         right += truth == found
         print(f"| {g.word} | {truth} | {g.nearest} | {found} | {g.similarity:.2f} |")
-    print(f"\nheld-out words nearest a trained word of their own group: {right}/{len(held_out)}")
+    print(f"\nheld-out words nearest a trained word of their own group: {right}/{len(grounding)}")
     return 0
 
 

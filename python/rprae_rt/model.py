@@ -75,10 +75,13 @@ class Model:
     def _embed(self, words: Sequence[str]) -> np.ndarray:
         """Pre-trained vectors (len(words), E): the table's, or the word encoder's for the words it lacks."""
         out = np.empty((len(words), self.manifest.embedding_dim), np.float32)
-        outside = [k for k, w in enumerate(words) if w not in self._index]
+        outside = []
         for k, w in enumerate(words):
-            if w in self._index:
-                out[k] = self._vectors[self._index[w]]
+            row = self._index.get(w)
+            if row is None:
+                outside.append(k)
+            else:
+                out[k] = self._vectors[row]
         if outside:
             out[outside] = self.word_encoder()([words[k] for k in outside])
         return out
@@ -131,6 +134,15 @@ class Model:
         if not words:
             return ()
         return self._ground(words, self._retrofit(self._embed(words)))
+
+    def held_out(self) -> tuple[Grounding, ...]:
+        """The synonym-table words the model was not trained on, grounded (judge them by `nearest`: their
+        `group` is the table's); ValueError when it was trained on every one."""
+        trained = set(self._trained)
+        held_out = [w for w in self.manifest.groups if w not in trained]
+        if not held_out:
+            raise ValueError(f"{self.bundle.path} was trained on every word of its synonym table: none is held out")
+        return self.ground(" ".join(held_out))
 
     def separation(self) -> dict[str, dict[str, float]]:
         """How far apart the trained words' synonym groups are, before and after the retrofit layer: the mean

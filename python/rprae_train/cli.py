@@ -331,8 +331,12 @@ def export_command(args: argparse.Namespace) -> int:
             f"evaluation (test actions, 0 unseen words): experiment1 {summary['experiment1']:.3f}, "
             + ", ".join(f"{k} {summary[k]['0']:.3f}" for k in ("dtw", "speed", "proxy"))
         )
-    print(f"bundle: {manifest.parent} ({sum(f.stat().st_size for f in manifest.parent.iterdir()) / 1e6:.1f} MB)")
+    print(_bundle_line(manifest.parent))
     return 0
+
+
+def _bundle_line(folder: Path) -> str:
+    return f"bundle: {folder} ({sum(f.stat().st_size for f in folder.iterdir()) / 1e6:.1f} MB)"
 
 
 def register_add_word_encoder(sub: Any) -> None:
@@ -356,7 +360,7 @@ def add_word_encoder_command(args: argparse.Namespace) -> int:
         raise ValueError(f"{args.bundle}: the manifest does not say which embeddings it was trained with")
     emb = embeddings.load(args.embeddings) if args.embeddings else embeddings.load_recorded(name)
     export.add_word_encoder(bundle.path, emb, args.words)
-    print(f"bundle: {bundle.path} ({sum(f.stat().st_size for f in bundle.path.iterdir()) / 1e6:.1f} MB)")
+    print(_bundle_line(bundle.path))
     return 0
 
 
@@ -422,10 +426,7 @@ def set_threshold_command(args: argparse.Namespace) -> int:
 
     samples = []
     for folder in args.folds:
-        fold = rprae_rt.load(folder)
-        if not set(fold.manifest.groups) - set(fold.manifest.trained_words):
-            raise ValueError(f"{folder} was trained on every Table I word: give bundles of folds 1-5")
-        samples += refusal.held_out(fold)
+        samples += refusal.held_out(rprae_rt.load(folder))  # refuses a bundle that held no word out
     threshold, chosen_on = refusal.choose(samples)
     refusal.set_threshold(Path(args.bundle), Refusal(threshold, chosen_on))
     print(f"{args.bundle}: refusal threshold {threshold:.4f} ({chosen_on})")

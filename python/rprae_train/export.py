@@ -34,7 +34,7 @@ from torch import nn
 
 from rprae_rt import nao
 from rprae_rt._files import atomic, write_text
-from rprae_rt.bundle import GRAPHS, sha256
+from rprae_rt.bundle import GRAPHS, read_manifest, sha256
 from rprae_rt.manifest import FORMAT_VERSION, Manifest, WordEncoder
 from rprae_rt.nao import Recording
 from rprae_train import checkpoint, word_encoder
@@ -265,7 +265,7 @@ def export_bundle(
         evaluation={},  # add_evaluation fills it
     )
     path = out / "manifest.json"
-    _write_manifest(path, manifest)
+    write_manifest(path, manifest)
     return path
 
 
@@ -286,7 +286,7 @@ def add_word_encoder(bundle: Path, emb: Embeddings, n_frequent: int | None = Non
     The manifest is written last: a crash before it leaves a bundle that fails its checksums, and the
     same call again completes it."""
     path = bundle / "manifest.json"
-    manifest = Manifest.from_dict(json.loads(path.read_text()))
+    manifest = read_manifest(path)
     if manifest.training.get("embeddings") != emb.record().to_dict():
         raise ValueError(f"{bundle} was trained with embeddings {manifest.training.get('embeddings')}, not {emb.name}")
     if not emb.from_sentence_encoder:
@@ -294,7 +294,7 @@ def add_word_encoder(bundle: Path, emb: Embeddings, n_frequent: int | None = Non
     words, encoded = _vocabulary(emb, bundle, n_frequent, True)
     assert encoded is not None
     files = {**manifest.files, **{n: sha256(bundle / n) for n in ("embeddings.npy", encoded.graph, encoded.tokenizer)}}
-    _write_manifest(path, dataclasses.replace(manifest, files=files, words=words, word_encoder=encoded))
+    write_manifest(path, dataclasses.replace(manifest, files=files, words=words, word_encoder=encoded))
     return path
 
 
@@ -303,7 +303,7 @@ def add_evaluation(manifest_path: Path, sequences: list[Recording]) -> dict[str,
     from rprae_train import evaluate
 
     result = evaluate.bundle_report(manifest_path.parent, sequences)
-    manifest = Manifest.from_dict(json.loads(manifest_path.read_text()))
+    manifest = read_manifest(manifest_path)
     training = manifest.training
     evaluation = {
         "computed_on": "this bundle (onnxruntime), every recording of the NAO data and every description of each",
@@ -320,7 +320,7 @@ def add_evaluation(manifest_path: Path, sequences: list[Recording]) -> dict[str,
             "cross-validation report (docs/reproduction/report.md) estimates unseen words"
         )
     manifest = dataclasses.replace(manifest, evaluation=_no_nan(evaluation))
-    _write_manifest(manifest_path, manifest)
+    write_manifest(manifest_path, manifest)
     return dict(manifest.evaluation)
 
 
@@ -333,6 +333,7 @@ def _no_nan(value: Any) -> Any:
     return value
 
 
-def _write_manifest(path: Path, manifest: Manifest) -> None:
+def write_manifest(path: Path, manifest: Manifest) -> None:
+    """`manifest` to `path` atomically, once it reads back as the runtime will read it."""
     Manifest.from_dict(json.loads(json.dumps(manifest.to_dict())))  # what the runtime will check
     write_text(path, json.dumps(manifest.to_dict(), indent=1, allow_nan=False))

@@ -10,13 +10,13 @@ observed similarities.
 from __future__ import annotations
 
 import dataclasses
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from rprae_rt._files import write_text
-from rprae_rt.manifest import Manifest, Refusal
+from rprae_rt.bundle import read_manifest
+from rprae_rt.manifest import Refusal
 from rprae_rt.model import Model
+from rprae_train.export import write_manifest
 
 
 @dataclass(frozen=True)
@@ -28,9 +28,8 @@ class Sample:
 
 def held_out(model: Model) -> list[Sample]:
     """The synonym-table words `model` was not trained on, each grounded by its nearest trained word."""
-    groups, trained = model.manifest.groups, set(model.manifest.trained_words)
-    words = [w for w in groups if w not in trained]
-    return [Sample(g.word, g.similarity, groups[g.nearest] == groups[g.word]) for g in model.ground(" ".join(words))]
+    groups = model.manifest.groups
+    return [Sample(g.word, g.similarity, groups[g.nearest] == groups[g.word]) for g in model.held_out()]
 
 
 def choose(samples: list[Sample]) -> tuple[float, str]:
@@ -58,6 +57,4 @@ def choose(samples: list[Sample]) -> tuple[float, str]:
 def set_threshold(bundle: Path, refusal: Refusal) -> None:
     """Write `refusal` into the manifest of the bundle folder `bundle` (atomically; nothing else changes)."""
     path = bundle / "manifest.json"
-    manifest = Manifest.from_dict(json.loads(path.read_text()))
-    updated = dataclasses.replace(manifest, refusal=refusal)
-    write_text(path, json.dumps(updated.to_dict(), indent=1, allow_nan=False))
+    write_manifest(path, dataclasses.replace(read_manifest(path), refusal=refusal))
