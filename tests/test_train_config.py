@@ -37,6 +37,16 @@ def test_a_config_round_trips_and_an_older_one_reads_as_it_was_trained():
     assert TrainConfig.from_dict(older) == TrainConfig(detach_stop=False, grad_clip=0.0)  # as it was trained then
 
 
+def test_the_retrofit_layer_learns_at_the_autoencoders_rate_unless_told():
+    assert all(p.train.retrofit_lr is None for p in config.PRESETS.values())
+    older = TrainConfig().to_dict()
+    del older["retrofit_lr"]
+    assert TrainConfig.from_dict(older).retrofit_lr is None
+    for bad in (0.0, -1e-3, float("inf")):
+        with pytest.raises(ValueError, match="retrofit_lr must be a finite number > 0"):
+            TrainConfig(retrofit_lr=bad)
+
+
 def test_the_cli_sets_weights_and_the_stop_gradient_of_a_run(tmp_path):
     from rprae_rt import cli
     from rprae_train import checkpoint

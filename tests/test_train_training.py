@@ -127,6 +127,33 @@ def test_a_checkpoint_from_before_a_config_field_existed_resumes_with_its_defaul
         trainer(emb, fake_data).restore(state)
 
 
+def test_a_finished_run_trains_on_to_a_larger_iteration_count_as_if_it_had_been_asked_for_from_the_start(
+    small_embeddings, fake_data, tmp_path
+):
+    emb, _ = small_embeddings
+    recordings = nao.load(fake_data)
+
+    def run(iterations: int) -> train.Run:
+        return train.Run("rprae", config.preset("tiny", embed_dim=emb.dim, iterations=iterations), 2, 7, emb)
+
+    train.train(run(10), recordings, tmp_path / "longer", progress=False)
+    train.train(run(24), recordings, tmp_path / "longer", resume=True, progress=False)
+    train.train(run(24), recordings, tmp_path / "direct", progress=False)
+    a, b = (checkpoint.read(tmp_path / d / "checkpoint.pt") for d in ("longer", "direct"))
+    assert a["iteration"] == b["iteration"] == 24 and a["finished"] and a["train_config"] == b["train_config"]
+    for name, x in a["model_state"].items():
+        assert torch.equal(x, b["model_state"][name]), name
+    with pytest.raises(ValueError, match="the checkpoint is at iteration 24, past this run's 12 iterations"):
+        train.train(run(12), recordings, tmp_path / "longer", resume=True, progress=False)
+
+
+def test_the_retrofit_layer_has_its_own_learning_rate_when_asked(small_embeddings, fake_data):
+    emb, _ = small_embeddings
+    t = trainer(emb, fake_data, retrofit_lr=1e-4)
+    assert [g["lr"] for g in t.opt_rf.param_groups] == [1e-4] and t.opt_ae.param_groups[0]["lr"] == 1e-3
+    assert trainer(emb, fake_data).opt_rf.param_groups[0]["lr"] == 1e-3
+
+
 def test_a_device_this_torch_cannot_train_on_is_named():
     assert train.device("cpu") == torch.device("cpu")
     with pytest.raises(ValueError, match="device must be cpu, cuda or cuda:N, got 'tpu'"):

@@ -71,7 +71,11 @@ def register_train(sub: Any) -> None:
     )
     p.add_argument("--out", required=True, help="folder for checkpoint.pt and log.jsonl")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--resume", action="store_true", help="continue the checkpoint in --out")
+    p.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue the checkpoint in --out (with a larger --iterations: train it on to that count)",
+    )
     p.add_argument("--iterations", type=positive, help="override the preset's iteration count")
     p.add_argument(
         "--schedule", choices=["alternate", "joint"], help="alternate: Algorithm 1 (default); joint: the ablation"
@@ -81,6 +85,12 @@ def register_train(sub: Any) -> None:
         type=int,
         metavar="N",
         help="an experiment: Algorithm 1 until iteration N, then every part updated at every iteration",
+    )
+    p.add_argument(
+        "--retrofit-lr",
+        type=float,
+        metavar="LR",
+        help="an experiment: the retrofit layer's learning rate (default the autoencoders', 1e-3)",
     )
     p.add_argument("--threads", type=positive, help="torch threads (default 1)")
     p.add_argument("--device", default="cpu", help="cpu (default), cuda or cuda:N; a run resumes on any device")
@@ -121,7 +131,16 @@ def train_command(args: argparse.Namespace) -> int:
     emb = embeddings.load(args.embeddings, format=args.embeddings_format)
     overrides = {
         k: getattr(args, k)
-        for k in ("iterations", "schedule", "joint_from", "threads", "checkpoint_every", "retrofit_noise", "grad_clip")
+        for k in (
+            "iterations",
+            "schedule",
+            "joint_from",
+            "retrofit_lr",
+            "threads",
+            "checkpoint_every",
+            "retrofit_noise",
+            "grad_clip",
+        )
         if getattr(args, k) is not None
     }
     if args.retrofit_noise_on is not None:

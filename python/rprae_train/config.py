@@ -81,6 +81,9 @@ class TrainConfig:
     iterations: int = 17_300
     batch: int = 120
     lr: float = 1e-3
+    # The retrofit layer's own learning rate (None: lr). An experiment: a smaller one keeps the joint schedule
+    # from losing the color (docs/reproduction/README.md).
+    retrofit_lr: float | None = None
     n_ini: int = 1  # Algorithm 1: autoencoders only for the first n_ini iterations
     n_ch: int = 100  # then switch between retrofit and autoencoders every n_ch iterations
     schedule: Schedule = "alternate"
@@ -110,6 +113,8 @@ class TrainConfig:
                 f"joint_from needs the alternate schedule and an iteration >= 0, got {self.joint_from!r} with "
                 f"schedule {self.schedule!r}"
             )
+        if self.retrofit_lr is not None and not 0.0 < self.retrofit_lr < float("inf"):
+            raise ValueError(f"retrofit_lr must be a finite number > 0 (or None: lr), got {self.retrofit_lr!r}")
         if not 0.0 <= self.grad_clip < float("inf"):
             raise ValueError(f"grad_clip must be a finite number >= 0 (0: off), got {self.grad_clip!r}")
         if not 0.0 <= self.retrofit_noise < float("inf"):

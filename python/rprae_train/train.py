@@ -122,7 +122,9 @@ class Trainer:
         self.model = RPRAE(run.preset.model, vectors).to(self.device)
         self.opt_ae = torch.optim.Adam(self.model.autoencoder_parameters(), lr=self.cfg.lr)
         self.opt_rf = (
-            torch.optim.Adam(self.model.retrofit.parameters(), lr=self.cfg.lr) if self.model.retrofit else None
+            torch.optim.Adam(self.model.retrofit.parameters(), lr=self.cfg.retrofit_lr or self.cfg.lr)
+            if self.model.retrofit
+            else None
         )
         self.rng = np.random.default_rng(run.seed)
         use_noise = self.cfg.retrofit_noise > 0 and self.model.retrofit is not None
@@ -209,11 +211,18 @@ class Trainer:
             "model_config": ModelConfig.from_dict(state["model_config"]).to_dict(),
             "train_config": TrainConfig.from_dict(state["train_config"]).to_dict(),
         }
+        # A run may be continued past its iteration count (nothing depends on it: the learning rate is constant).
+        extended = {**state, "train_config": {**state["train_config"], "iterations": self.cfg.iterations}}
         for key in checkpoint.Meta.RESUME:
-            if state[key] != mine[key]:
+            if extended[key] != mine[key]:
                 raise ValueError(
                     f"cannot resume: the checkpoint's {key} is {state[key]!r}, this run's is {mine[key]!r}"
                 )
+        if int(state["iteration"]) > self.cfg.iterations:
+            raise ValueError(
+                f"cannot resume: the checkpoint is at iteration {state['iteration']}, past this run's "
+                f"{self.cfg.iterations} iterations"
+            )
         self.model.load_state_dict(state["model_state"])
         self.opt_ae.load_state_dict(state["optimizers"]["autoencoders"])
         if self.opt_rf is not None:
