@@ -27,6 +27,7 @@ def g(word: str, group: str, part: str, *, in_table: bool = True) -> Grounding:
         ("yellow-green  \t one", ["yellow-green", "one"]),
         ("", []),
         ("!!! 42", []),
+        ("Ｐｕｓｈ red　ｆａｓｔ！", ["push", "red", "fast"]),  # full-width, as an IME types it
     ],
 )
 def test_words_are_lowercased_without_punctuation_or_digits(text, words):

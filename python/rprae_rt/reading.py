@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import re
+import unicodedata
 from collections.abc import Collection, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -51,8 +52,10 @@ class Grounding:
 
 
 def words(text: str) -> list[str]:
-    """`text` lowercased and split into words; punctuation, digits and symbols are dropped."""
-    return _WORD.findall(text.lower())
+    """`text` lowercased and split into words; punctuation, digits and symbols are dropped.
+
+    NFKC first, so that full-width or compatibility letters (an IME's "Ｐｕｓｈ") are the ASCII words they show."""
+    return _WORD.findall(unicodedata.normalize("NFKC", text).lower())
 
 
 def ignorable(object_nouns: Iterable[str]) -> frozenset[str]:
