@@ -165,3 +165,6 @@ def test_the_retrofit_keeps_the_trained_groups_apart():
     after = sep["retrofitted"]
     assert after["within a group"] > after["between groups, same part of speech"] > after["between parts of speech"]
     assert set(sep) == {"pre-trained", "retrofitted"}
+    for part in ("verb", "adjective", "adverb"):
+        # A collapsed run's colours: 0.97 within, 0.96 between (docs/reproduction/README.md).
+        assert after[f"{part}s: within a group"] > after[f"{part}s: between groups"] + 0.15, part

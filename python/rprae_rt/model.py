@@ -147,17 +147,23 @@ class Model:
     def separation(self) -> dict[str, dict[str, float]]:
         """How far apart the trained words' synonym groups are, before and after the retrofit layer: the mean
         cosine (the words' mean removed) of two words of one group, of two groups of one part of speech, and of
-        two groups of different parts of speech."""
+        two groups of different parts of speech; then the first two for each part of speech alone (a retrofit
+        that maps the colours onto one point shows there, not in the means over all parts)."""
         pretrained = self._embed(self._trained)
         groups = [self.manifest.groups[w] for w in self._trained]
-        parts = [self.manifest.part_of_speech(g) for g in groups]
+        parts = np.array([self.manifest.part_of_speech(g) for g in groups])
         same_group = np.equal.outer(groups, groups)
         same_part = np.equal.outer(parts, parts)
+        within = same_group & ~np.eye(len(groups), dtype=bool)
         pairs = {
-            "within a group": same_group & ~np.eye(len(groups), dtype=bool),
+            "within a group": within,
             "between groups, same part of speech": same_part & ~same_group,
             "between parts of speech": ~same_part,
         }
+        for part in dict.fromkeys(parts):
+            of_part = np.logical_and.outer(parts == part, parts == part)
+            pairs[f"{part}s: within a group"] = of_part & within
+            pairs[f"{part}s: between groups"] = of_part & ~same_group
         out = {}
         for space, vectors in (("pre-trained", pretrained), ("retrofitted", self._retrofit(pretrained))):
             unit = _unit(vectors - vectors.mean(axis=0))
