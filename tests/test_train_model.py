@@ -70,6 +70,18 @@ def test_prae_sees_the_pretrained_embeddings_unchanged():
     assert model(retrofit=True).token_table().abs().max() <= 1.0  # tanh output
 
 
+def test_a_residual_retrofit_starts_as_prae_with_the_plain_layers_other_weights():
+    torch.manual_seed(0)
+    residual = RPRAE(ModelConfig(**{**CFG.to_dict(), "retrofit_residual": True}), torch.randn(41, 6))
+    plain = model()
+    torch.testing.assert_close(residual.token_table(), residual.token_vectors)
+    for (name, a), (_, b) in zip(residual.named_parameters(), plain.named_parameters()):
+        if not name.startswith("retrofit.layers.4."):  # the last linear layer, zero at the start
+            torch.testing.assert_close(a, b, msg=name)
+    losses.compute(residual, batch())["total"].backward()
+    assert residual.retrofit is not None and residual.retrofit.layers[4].weight.grad.abs().sum() > 0
+
+
 class TestBinding:
     def test_zero_when_pairs_coincide_and_others_are_far(self):
         z = torch.tensor([[0.0], [10.0]])

@@ -60,7 +60,7 @@ def register_train(sub: Any) -> None:
         help="train on the test actions too (with --fold 0: the most capable model, for a bundle)",
     )
     p.add_argument("--model", choices=["rprae", "prae"], default="rprae")
-    p.add_argument("--preset", default="cpu", help="paper, cpu (default), cpu-noise or tiny")
+    p.add_argument("--preset", default="cpu", help="paper, cpu (default), cpu-noise, cpu-residual or tiny")
     p.add_argument(
         "--embeddings",
         default="glove-6b-50d",
@@ -220,7 +220,7 @@ def register_reproduce(sub: Any) -> None:
     p.add_argument(
         "--out", required=True, help="folder for the runs, the figures and report.md; an existing one is resumed"
     )
-    p.add_argument("--preset", default="cpu", help="paper, cpu (default), cpu-noise or tiny")
+    p.add_argument("--preset", default="cpu", help="paper, cpu (default), cpu-noise, cpu-residual or tiny")
     p.add_argument("--folds", default="1,2,3,4,5", help="comma-separated folds (default all five)")
     p.add_argument(
         "--jobs",

@@ -25,6 +25,8 @@ class ModelConfig:
     embed_dim: int = 50  # set from the embeddings
     retrofit: bool = True  # False: PRAE
     retrofit_hidden: tuple[int, int] = (400, 400)
+    # An experiment: embodied = pre-trained + the layers' output, the last layer zero at first (rprae_train.model).
+    retrofit_residual: bool = False
     units: int = 500  # LSTM units of each encoder and decoder
     z_dim: int = 500
     n_tokens: int = 41  # 40 words + BOS/EOS
@@ -160,6 +162,10 @@ PRESETS: dict[str, Preset] = {
         "cpu-noise",
         ModelConfig(units=100, z_dim=100),
         TrainConfig(iterations=12_000, retrofit_noise=0.5, retrofit_noise_on=("adverb",)),
+    ),
+    # cpu with a residual retrofit layer (x + layers(x), starting as the identity): not the paper's.
+    "cpu-residual": Preset(
+        "cpu-residual", ModelConfig(units=100, z_dim=100, retrofit_residual=True), TrainConfig(iterations=12_000)
     ),
     # For tests: seconds, not minutes.
     "tiny": Preset(

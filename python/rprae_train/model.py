@@ -31,16 +31,23 @@ DESCRIPTION_LENGTH = 5  # <BOS> verb adjective adverb <EOS>
 
 
 class Retrofit(nn.Module):
-    """(…, E) pre-trained -> (…, E) embodied: three tanh layers E -> 400 -> 400 -> E."""
+    """(…, E) pre-trained -> (…, E) embodied: three tanh layers E -> 400 -> 400 -> E.
 
-    def __init__(self, dim: int, hidden: tuple[int, int]) -> None:
+    `residual`: x + layers(x), the last layer zero at the start, so that rPRAE starts as PRAE and the
+    layers learn a correction; the colour groups can then not all land on one point."""
+
+    def __init__(self, dim: int, hidden: tuple[int, int], residual: bool = False) -> None:
         super().__init__()
         sizes = (dim, *hidden, dim)
         self.layers = nn.Sequential(*(m for a, b in zip(sizes, sizes[1:]) for m in (nn.Linear(a, b), nn.Tanh())))
+        self.residual = residual
+        if residual:  # zeros draw no random numbers: every other weight is the plain layer's for a seed
+            nn.init.zeros_(self.layers[-2].weight)
+            nn.init.zeros_(self.layers[-2].bias)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         out: torch.Tensor = self.layers(x)
-        return out
+        return x + out if self.residual else out
 
 
 class _Encoder(nn.Module):
@@ -160,7 +167,7 @@ class RPRAE(nn.Module):
             )
         self.cfg = cfg
         self.register_buffer("token_vectors", token_vectors.float().clone())
-        self.retrofit = Retrofit(cfg.embed_dim, cfg.retrofit_hidden) if cfg.retrofit else None
+        self.retrofit = Retrofit(cfg.embed_dim, cfg.retrofit_hidden, cfg.retrofit_residual) if cfg.retrofit else None
         self.description = DescriptionRAE(cfg)
         self.action = ActionRAE(cfg)
 
