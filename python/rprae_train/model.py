@@ -39,11 +39,12 @@ class Retrofit(nn.Module):
     def __init__(self, dim: int, hidden: tuple[int, int], residual: bool = False) -> None:
         super().__init__()
         sizes = (dim, *hidden, dim)
-        self.layers = nn.Sequential(*(m for a, b in zip(sizes, sizes[1:]) for m in (nn.Linear(a, b), nn.Tanh())))
+        linear = [nn.Linear(a, b) for a, b in zip(sizes, sizes[1:])]
+        self.layers = nn.Sequential(*(m for layer in linear for m in (layer, nn.Tanh())))
         self.residual = residual
         if residual:  # zeros draw no random numbers: every other weight is the plain layer's for a seed
-            nn.init.zeros_(self.layers[-2].weight)
-            nn.init.zeros_(self.layers[-2].bias)
+            nn.init.zeros_(linear[-1].weight)
+            nn.init.zeros_(linear[-1].bias)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         out: torch.Tensor = self.layers(x)
