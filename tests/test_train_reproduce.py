@@ -162,6 +162,31 @@ def test_an_evaluation_trained_under_another_recipe_is_refused(reproduction, nao
         runs.execute(spec, plan.Settings(nao_data, tmp_path, "tiny"))
 
 
+def test_an_evaluation_of_the_same_recipe_under_another_preset_name_is_kept(
+    reproduction, nao_data, tmp_path, monkeypatch
+):
+    """A PRAE run of `tiny` is one of a residual `tiny` too; the rPRAE run, whose retrofit layer differs, is not."""
+    from dataclasses import replace
+
+    from rprae_train import config, runs
+
+    tiny = config.PRESETS["tiny"]
+    residual = replace(tiny, name="tiny-residual", model=replace(tiny.model, retrofit_residual=True))
+    monkeypatch.setitem(config.PRESETS, "tiny-residual", residual)
+    settings = plan.Settings(nao_data, tmp_path, "tiny-residual")
+    for spec in (
+        plan.RunSpec("prae", "alternate", "glove-6b-50d", 4),
+        plan.RunSpec("rprae", "alternate", "glove-6b-50d", 4),
+    ):
+        folder = tmp_path / "runs" / spec.name
+        folder.mkdir(parents=True)
+        shutil.copy(reproduction / "runs" / spec.name / "evaluation.json", folder)
+    prae = plan.RunSpec("prae", "alternate", "glove-6b-50d", 4)
+    assert runs.execute(prae, settings)["run"]["preset"] == "tiny"
+    with pytest.raises(ValueError, match=r"another recipe \(model_config.retrofit_residual False, this plan's True\)"):
+        runs.execute(plan.RunSpec("rprae", "alternate", "glove-6b-50d", 4), settings)
+
+
 def test_a_worker_ends_when_the_reproduction_that_started_it_is_killed(tmp_path):
     """So that it does not train on beside the reproduction that resumes its run."""
     import signal

@@ -184,10 +184,11 @@ def preset(name: str, *, model: Model = "rprae", embed_dim: int | None = None, *
     if model not in ("rprae", "prae"):
         raise ValueError(f"model must be 'rprae' or 'prae', got {model!r}")
     p = PRESETS[name]
-    m = replace(p.model, retrofit=model == "rprae")
+    # PRAE has no retrofit layer to make residual or add noise to: it trains as under the preset without them,
+    # so that its runs of two presets that differ only there are one recipe (rprae_train.runs.same_recipe).
+    m = replace(p.model, retrofit=model == "rprae", retrofit_residual=p.model.retrofit_residual and model == "rprae")
     if embed_dim is not None:
         m = replace(m, embed_dim=embed_dim)
-    # PRAE has no retrofit layer to add noise to: it trains as under the preset without it.
     t = (
         p.train
         if m.retrofit

@@ -50,7 +50,9 @@ def execute(spec: RunSpec, settings: Settings, sequences: list[Recording] | None
 
 
 def same_recipe(result: RunResult, spec: RunSpec, settings: Settings, source: str) -> RunResult:
-    """`result` when it was trained as `spec` under `settings.preset` would be; else ValueError naming what differs."""
+    """`result` when it was trained as `spec` under `settings.preset` would be; else ValueError naming what differs.
+    The recipe is the model and training configuration, not the preset's name: a PRAE run of `cpu` is one of
+    `cpu-residual` too (config.preset gives PRAE the same configuration under both)."""
     from rprae_train import config
 
     run = result["run"]
@@ -58,7 +60,6 @@ def same_recipe(result: RunResult, spec: RunSpec, settings: Settings, source: st
         settings.preset, model=spec.model, embed_dim=run["model_config"]["embed_dim"], schedule=spec.schedule
     )
     pairs = [
-        ("preset", run["preset"], want.name),
         *_differences(
             "model_config", config.ModelConfig.from_dict(run["model_config"]).to_dict(), want.model.to_dict()
         ),
