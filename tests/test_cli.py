@@ -168,7 +168,11 @@ def test_ground_counts_a_thesaurus_by_group(tmp_path):
     res = rprae("ground", "--thesaurus", str(thesaurus))
     assert res.returncode == 0, res.stderr
     total = sum(len(ws) for ws in json.loads(thesaurus.read_text())["groups"].values())
-    assert re.search(rf"^\| all \| {total} \| \d+ \(\d+%\) \| \d+ \(\d+%\) \| \d+ \|$", res.stdout, re.M)
+    all_row = re.search(
+        rf"^\| all \| {total} \| \d+ \(\d+%\) \| \d+ \(\d+%\) \| (\d+) \(\d+%\) \| \d+ \|$", res.stdout, re.M
+    )
+    assert all_row, res.stdout
+    assert int(all_row[1]) == pretrained_right(json.loads(thesaurus.read_text())["groups"])
     (tmp_path / "bad.json").write_text('{"groups": {"purple": ["violet"]}}')
     bad = rprae("ground", "--thesaurus", str(tmp_path / "bad.json"))
     assert bad.returncode == 2 and "groups purple are not this bundle's" in bad.stderr
@@ -177,10 +181,34 @@ def test_ground_counts_a_thesaurus_by_group(tmp_path):
     assert re.search(r"^\| within a group \| -?[\d.]+ \| -?[\d.]+ \|$", separation, re.M)
 
 
+def pretrained_right(groups: dict[str, list[str]], bundle=None) -> int:
+    """How many words of `groups` the model's pre-trained vectors put nearest a trained word of their group."""
+    from rprae_rt.default import model
+
+    m = model(bundle)
+    words = [w for ws in groups.values() for w in ws]
+    truth = {w: g for g, ws in groups.items() for w in ws}
+    return sum(m.manifest.groups[n] == truth[w] for w, n in zip(words, m.pretrained_nearest(" ".join(words))))
+
+
+def test_the_pretrained_space_puts_a_trained_word_nearest_itself():
+    from rprae_rt.default import model
+
+    assert model().pretrained_nearest("please push the red cube fast") == ("push", "red", "fast")
+
+
 @pytest.mark.nao
 def test_ground_held_out_grounds_the_words_a_fold_never_saw(tiny_bundle):
     res = rprae("ground", "--held-out", "--bundle", str(tiny_bundle[1]))
     assert res.returncode == 0, res.stderr
     assert re.search(r"^held-out words nearest a trained word of their own group: \d/8$", res.stdout, re.M)
+    from rprae_rt import load
+
+    m = load(tiny_bundle[1])
+    held_out = {}
+    for w in (g.word for g in m.held_out()):
+        held_out.setdefault(m.manifest.groups[w], []).append(w)
+    before = re.search(r"^the same before the retrofit layer \(pre-trained vectors\): (\d)/8$", res.stdout, re.M)
+    assert before and int(before[1]) == pretrained_right(held_out, m)
     everything = rprae("ground", "--held-out")  # the default model was trained on every word
     assert everything.returncode == 2 and "none is held out" in everything.stderr

@@ -179,17 +179,22 @@ def _ground_thesaurus(m: Any, path: str) -> int:
     groups = reading.thesaurus(Path(path), [g for gs in m.manifest.parts_of_speech.values() for g in gs])
     expected = {w: g for g, ws in groups.items() for w in ws}
     grounding = m.ground(" ".join(expected))
-    print("| group | words | own group | own part of speech | embedded by the word encoder |")
-    print("|---|---|---|---|---|")
+    before = dict(zip(expected, (m.manifest.groups[w] for w in m.pretrained_nearest(" ".join(expected)))))
+    print("| group | words | own group | own part of speech | own group, pre-trained | embedded by the word encoder |")
+    print("|---|---|---|---|---|---|")
     rows = {g: [x for x in grounding if expected[x.word] == g] for g in dict.fromkeys(expected.values())}
     rows["all"] = list(grounding)
     for group, found in rows.items():
+        n = len(found)
         own = sum(x.group == expected[x.word] for x in found)
         pos = sum(x.part_of_speech == m.manifest.part_of_speech(expected[x.word]) for x in found)
+        pre = sum(before[x.word] == expected[x.word] for x in found)
         encoded = sum(x.encoded for x in found)
-        print(
-            f"| {group} | {len(found)} | {own} ({own / len(found):.0%}) | {pos} ({pos / len(found):.0%}) | {encoded} |"
-        )
+        print(f"| {group} | {n} | {own} ({own / n:.0%}) | {pos} ({pos / n:.0%}) | {pre} ({pre / n:.0%}) | {encoded} |")
+    print(
+        "\nown group, pre-trained: the nearest trained word before the retrofit layer is of the word's group "
+        "(what the retrofit starts from)"
+    )
     return 0
 
 
@@ -197,14 +202,17 @@ def _ground_held_out(m: Any) -> int:
     """The synonym-table words the bundle was not trained on, each grounded by its nearest trained word alone
     (the table would give its group): how many land in their own group."""
     grounding = m.held_out()
-    print("| word | group | nearest trained word | its group | similarity |")
-    print("|---|---|---|---|---|")
-    right = 0
-    for g in grounding:
-        truth, found = m.manifest.groups[g.word], m.manifest.groups[g.nearest]
+    before = m.pretrained_nearest(" ".join(g.word for g in grounding))
+    print("| word | group | nearest trained word | its group | similarity | nearest pre-trained | its group |")
+    print("|---|---|---|---|---|---|---|")
+    right = right_before = 0
+    for g, b in zip(grounding, before):
+        truth, found, found_before = m.manifest.groups[g.word], m.manifest.groups[g.nearest], m.manifest.groups[b]
         right += truth == found
-        print(f"| {g.word} | {truth} | {g.nearest} | {found} | {g.similarity:.2f} |")
+        right_before += truth == found_before
+        print(f"| {g.word} | {truth} | {g.nearest} | {found} | {g.similarity:.2f} | {b} | {found_before} |")
     print(f"\nheld-out words nearest a trained word of their own group: {right}/{len(grounding)}")
+    print(f"the same before the retrofit layer (pre-trained vectors): {right_before}/{len(grounding)}")
     return 0
 
 

@@ -135,6 +135,18 @@ class Model:
             return ()
         return self._ground(words, self._retrofit(self._embed(words)))
 
+    def pretrained_nearest(self, text: str) -> tuple[str, ...]:
+        """Each word of `text` that carries meaning -> its nearest trained word in the pre-trained space
+        (the same similarity as `ground`, on the vectors before the retrofit layer): what the retrofit
+        starts from, so that `ground` can be judged against it."""
+        words, _ = self._read(text)
+        if not words:
+            return ()
+        trained = self._embed(self._trained)
+        centre = trained.mean(axis=0)
+        sims = _unit(self._embed(words) - centre) @ _unit(trained - centre).T
+        return tuple(self._trained[int(k)] for k in sims.argmax(axis=1))
+
     def held_out(self) -> tuple[Grounding, ...]:
         """The synonym-table words the model was not trained on, grounded (judge them by `nearest`: their
         `group` is the table's); ValueError when it was trained on every one."""
