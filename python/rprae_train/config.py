@@ -2,7 +2,8 @@
 
 `paper` is the rPRAE paper's setting; `cpu` (the default) is smaller, sized to
 train one fold in under 25 minutes on one CPU core; `cpu-noise` is `cpu` with
-noise on the adverbs' retrofit input (not the paper's).
+noise on the adverbs' retrofit input, `cpu-residual` `cpu` with a residual
+retrofit layer, `cpu-residual-noise` both (experiments, not the paper's).
 """
 
 from __future__ import annotations
@@ -166,6 +167,13 @@ PRESETS: dict[str, Preset] = {
     # cpu with a residual retrofit layer (x + layers(x), starting as the identity): not the paper's.
     "cpu-residual": Preset(
         "cpu-residual", ModelConfig(units=100, z_dim=100, retrofit_residual=True), TrainConfig(iterations=12_000)
+    ),
+    # Both: cpu-residual with cpu-noise's adverb noise; with --schedule joint, the candidate recipe
+    # (docs/reproduction/README.md, "A residual retrofit layer").
+    "cpu-residual-noise": Preset(
+        "cpu-residual-noise",
+        ModelConfig(units=100, z_dim=100, retrofit_residual=True),
+        TrainConfig(iterations=12_000, retrofit_noise=0.5, retrofit_noise_on=("adverb",)),
     ),
     # For tests: seconds, not minutes.
     "tiny": Preset(
