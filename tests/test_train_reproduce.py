@@ -174,17 +174,14 @@ def test_an_evaluation_of_the_same_recipe_under_another_preset_name_is_kept(
     residual = replace(tiny, name="tiny-residual", model=replace(tiny.model, retrofit_residual=True))
     monkeypatch.setitem(config.PRESETS, "tiny-residual", residual)
     settings = plan.Settings(nao_data, tmp_path, "tiny-residual")
-    for spec in (
-        plan.RunSpec("prae", "alternate", "glove-6b-50d", 4),
-        plan.RunSpec("rprae", "alternate", "glove-6b-50d", 4),
-    ):
+    prae, rprae = (plan.RunSpec(m, "alternate", "glove-6b-50d", 4) for m in ("prae", "rprae"))
+    for spec in (prae, rprae):
         folder = tmp_path / "runs" / spec.name
         folder.mkdir(parents=True)
         shutil.copy(reproduction / "runs" / spec.name / "evaluation.json", folder)
-    prae = plan.RunSpec("prae", "alternate", "glove-6b-50d", 4)
     assert runs.execute(prae, settings)["run"]["preset"] == "tiny"
     with pytest.raises(ValueError, match=r"another recipe \(model_config.retrofit_residual False, this plan's True\)"):
-        runs.execute(plan.RunSpec("rprae", "alternate", "glove-6b-50d", 4), settings)
+        runs.execute(rprae, settings)
 
 
 def test_a_worker_ends_when_the_reproduction_that_started_it_is_killed(tmp_path):

@@ -57,7 +57,10 @@ class Model:
         self._slots = list(m.parts_of_speech)
         self._ignorable = reading.ignorable(m.object_nouns)
         self._reads_as = {w: (g, m.part_of_speech(g)) for w, g in m.groups.items()}  # word -> (group, part of speech)
-        trained = self._retrofit(self._embed(self._trained))
+        pretrained = self._embed(self._trained)
+        self._pretrained_centre = pretrained.mean(axis=0)
+        self._pretrained_unit = _unit(pretrained - self._pretrained_centre)
+        trained = self._retrofit(pretrained)
         self._centre = trained.mean(axis=0)  # the direction every retrofitted word shares
         self._trained_unit = _unit(trained - self._centre)
 
@@ -142,9 +145,7 @@ class Model:
         words, _ = self._read(text)
         if not words:
             return ()
-        trained = self._embed(self._trained)
-        centre = trained.mean(axis=0)
-        sims = _unit(self._embed(words) - centre) @ _unit(trained - centre).T
+        sims = _unit(self._embed(words) - self._pretrained_centre) @ self._pretrained_unit.T
         return tuple(self._trained[int(k)] for k in sims.argmax(axis=1))
 
     def held_out(self) -> tuple[Grounding, ...]:
