@@ -104,3 +104,8 @@ def test_prae_trains_alike_under_presets_that_differ_only_in_the_retrofit_layer_
     for name in ("cpu-noise", "cpu-residual", "cpu-residual-noise"):
         assert config.preset(name, model="prae", embed_dim=50) == replace(cpu, name=name)
         assert config.preset(name, embed_dim=50) != replace(config.preset("cpu", embed_dim=50), name=name)
+
+
+def test_the_residual_noise_preset_trains_rprae_jointly_and_prae_as_every_preset_does():
+    assert config.preset("cpu-residual-noise", embed_dim=50).train.schedule == "joint"
+    assert config.preset("cpu-residual-noise", model="prae", embed_dim=50).train.schedule == "alternate"

@@ -11,12 +11,23 @@ from rprae_train.plan import RunSpec
 def test_plan_is_rprae_and_prae_per_embeddings_and_fold_plus_the_ablation():
     runs = plan.plan(["a", "b"], [1, 2], ablation="a")
     assert len(runs) == 2 * 2 * 2 + 2
-    assert RunSpec("rprae", "joint", "a", 2) in runs and RunSpec("prae", "alternate", "b", 1) in runs
+    assert RunSpec("rprae", "joint", "a", 2, ablation=True) in runs and RunSpec("prae", "alternate", "b", 1) in runs
     assert len({r.name for r in runs}) == len(runs)
     assert plan.plan(["a"], [3], ablation=None) == [
         RunSpec("rprae", "alternate", "a", 3),
         RunSpec("prae", "alternate", "a", 3),
     ]
+
+
+def test_rprae_trains_with_its_presets_schedule_and_the_ablation_with_the_other():
+    runs = plan.plan(["a"], [1], ablation="a", schedule="joint")
+    assert runs == [
+        RunSpec("rprae", "joint", "a", 1),
+        RunSpec("prae", "alternate", "a", 1),
+        RunSpec("rprae", "alternate", "a", 1, ablation=True),
+    ]
+    assert [r.name for r in runs] == ["rprae-a-fold1-seed0", "prae-a-fold1-seed0", "rprae-alternate-a-fold1-seed0"]
+    assert plan.plan(["a"], [1], ablation="a")[-1].name == "rprae-joint-a-fold1-seed0"
 
 
 def test_seeds_repeat_the_plan_in_runs_of_their_own():

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import shutil
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -85,7 +86,7 @@ def test_evaluations_match_rprae_evaluate(reproduction, nao_data):
 
 def test_render_formats_stored_results_and_reads_no_data_or_checkpoint(reproduction, tmp_path):
     from rprae_train import report, results
-    from rprae_train.plan import RunSpec, Settings, plan
+    from rprae_train.plan import Settings, plan
 
     runs = plan(["glove-6b-50d"], [4], "glove-6b-50d")
     done = {
@@ -98,7 +99,7 @@ def test_render_formats_stored_results_and_reads_no_data_or_checkpoint(reproduct
     assert "the mean DTW between recordings is 1.00 for the same pattern" in text and "| rPRAE, glove-6b-50d |" in text
     assert not (tmp_path / "nowhere").exists()
     assert "Per seed" not in text
-    seed1 = [RunSpec(r.model, r.schedule, r.embeddings, r.fold, 1) for r in runs]
+    seed1 = [replace(r, seed=1) for r in runs]
     again = {**done, **{r.name: done[r.name.replace("seed1", "seed0")] for r in seed1}}
     two_seeds = [*runs, *seed1]
     text = report.render(report.Context(settings, two_seeds, again, {}, 2, 60.0, distances))
@@ -252,3 +253,16 @@ def test_the_protocol_states_the_retrofit_noise_of_a_preset_that_has_it():
     assert "(parts of speech: adverb) before the retrofit layer" in noise(
         "cpu-noise"
     ) and "about 0.5 x as long" in noise("cpu-noise")
+
+
+def test_the_protocol_states_a_residual_retrofit_layer_and_the_joint_schedule_where_the_preset_has_them():
+    from rprae_train import report
+
+    def recipe(preset: str) -> str:
+        return report._recipe(
+            report.Context(plan.Settings(Path("data"), Path("out"), preset=preset), [], {}, {}, 1, 0.0, {})
+        )
+
+    assert recipe("cpu") == "" and recipe("cpu-noise") == ""
+    assert "residual" in recipe("cpu-residual") and "joint schedule" not in recipe("cpu-residual")
+    assert "residual" in recipe("cpu-residual-noise") and "the joint schedule" in recipe("cpu-residual-noise")

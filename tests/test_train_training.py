@@ -127,6 +127,18 @@ def test_a_checkpoint_from_before_a_config_field_existed_resumes_with_its_defaul
         trainer(emb, fake_data).restore(state)
 
 
+def test_a_run_resumes_under_another_presets_name_that_gives_it_the_same_configuration(
+    small_embeddings, fake_data, tmp_path
+):
+    emb, _ = small_embeddings
+    t = trainer(emb, fake_data)
+    t.step()
+    state = {**t.state(), "preset": "another name"}
+    again = trainer(emb, fake_data)
+    again.restore(state)
+    assert again.iteration == 1
+
+
 def test_a_finished_run_trains_on_to_a_larger_iteration_count_as_if_it_had_been_asked_for_from_the_start(
     small_embeddings, fake_data, tmp_path
 ):

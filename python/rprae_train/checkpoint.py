@@ -42,17 +42,18 @@ class Meta:
     scenes: dict[str, list[float]] | None = None
     initial_posture: list[float] | None = None  # (10,) mean initial joints
 
+    # Must match to resume. Not the preset's name: the recipe is the configuration, so a run resumes under
+    # another preset that gives it the same one (as rprae_train.runs.same_recipe accepts its evaluation).
     RESUME = (
         "model",
-        "preset",
         "fold",
         "actions",
         "seed",
         "model_config",
         "train_config",
         "embeddings",
-    )  # must match to resume
-    RECORD = (*RESUME, "iteration")  # what an evaluation and a bundle's manifest record of the training
+    )
+    RECORD = ("preset", *RESUME, "iteration")  # what an evaluation and a bundle's manifest record of the training
 
     def run_record(self) -> dict[str, Any]:
         return {k: getattr(self, k) for k in self.RECORD}

@@ -85,7 +85,9 @@ def register_train(sub: Any) -> None:
     )
     p.add_argument("--iterations", type=positive, help="override the preset's iteration count")
     p.add_argument(
-        "--schedule", choices=["alternate", "joint"], help="alternate: Algorithm 1 (default); joint: the ablation"
+        "--schedule",
+        choices=["alternate", "joint"],
+        help="alternate: Algorithm 1; joint: retrofit and autoencoders on every iteration (default: the preset's)",
     )
     p.add_argument(
         "--joint-from",
@@ -253,7 +255,8 @@ def register_reproduce(sub: Any) -> None:
     p.add_argument(
         "--ablation",
         default=None,
-        help="embeddings of the joint-schedule ablation (default: the first of --embeddings; 'none' skips it)",
+        help="embeddings of the ablation, rPRAE with the schedule the preset does not have (default: the first of "
+        "--embeddings; 'none' skips it)",
     )
     p.add_argument(
         "--seeds",
@@ -293,7 +296,7 @@ def reproduce_command(args: argparse.Namespace) -> int:
     backend = plan.Backend(args.backend, args.address)
     if backend.name == "ray":
         _needs_ray()
-    runs = plan.plan(embeddings, folds, ablation, seeds)
+    runs = plan.plan(embeddings, folds, ablation, seeds, config.PRESETS[args.preset].train.schedule)
     jobs = args.jobs or min(os.cpu_count() or 1, len(runs))
     train.device(args.device)  # refused here, not in every worker
     settings = plan.Settings(find_root(args.data), Path(args.out), args.preset, args.report, args.device)

@@ -3,7 +3,7 @@
 `paper` is the rPRAE paper's setting; `cpu` (the default) is smaller, sized to
 train one fold in under 25 minutes on one CPU core; `cpu-noise` is `cpu` with
 noise on the adverbs' retrofit input, `cpu-residual` `cpu` with a residual
-retrofit layer, `cpu-residual-noise` both (experiments, not the paper's).
+retrofit layer, `cpu-residual-noise` both with the joint schedule (experiments, not the paper's).
 """
 
 from __future__ import annotations
@@ -168,12 +168,12 @@ PRESETS: dict[str, Preset] = {
     "cpu-residual": Preset(
         "cpu-residual", ModelConfig(units=100, z_dim=100, retrofit_residual=True), TrainConfig(iterations=12_000)
     ),
-    # Both: cpu-residual with cpu-noise's adverb noise; with --schedule joint, the candidate recipe
-    # (docs/reproduction/README.md, "A residual retrofit layer").
+    # Both, trained with the joint schedule: the residual layer keeps joint training from losing the colour,
+    # the noise keeps the held-out adverbs (docs/reproduction/README.md, "With the adverb noise").
     "cpu-residual-noise": Preset(
         "cpu-residual-noise",
         ModelConfig(units=100, z_dim=100, retrofit_residual=True),
-        TrainConfig(iterations=12_000, retrofit_noise=0.5, retrofit_noise_on=("adverb",)),
+        TrainConfig(iterations=12_000, schedule="joint", retrofit_noise=0.5, retrofit_noise_on=("adverb",)),
     ),
     # For tests: seconds, not minutes.
     "tiny": Preset(
@@ -192,14 +192,17 @@ def preset(name: str, *, model: Model = "rprae", embed_dim: int | None = None, *
     if model not in ("rprae", "prae"):
         raise ValueError(f"model must be 'rprae' or 'prae', got {model!r}")
     p = PRESETS[name]
-    # PRAE has no retrofit layer to make residual or add noise to: it trains as under the preset without them,
-    # so that its runs of two presets that differ only there are one recipe (rprae_train.runs.same_recipe).
+    # PRAE has no retrofit layer to make residual, add noise to or schedule: it trains as under the preset
+    # without them, so that its runs of two presets that differ only there are one recipe
+    # (rprae_train.runs.same_recipe).
     m = replace(p.model, retrofit=model == "rprae", retrofit_residual=p.model.retrofit_residual and model == "rprae")
     if embed_dim is not None:
         m = replace(m, embed_dim=embed_dim)
     t = (
         p.train
         if m.retrofit
-        else replace(p.train, retrofit_noise=0.0, retrofit_noise_on=TrainConfig().retrofit_noise_on)
+        else replace(
+            p.train, retrofit_noise=0.0, retrofit_noise_on=TrainConfig().retrofit_noise_on, schedule="alternate"
+        )
     )
     return Preset(p.name, m, replace(t, **train_overrides))

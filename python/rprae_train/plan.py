@@ -1,7 +1,7 @@
 """A reproduction's plan and its folder layout: which runs, and where each run's files are.
 
-A run is one training of one model (rPRAE, PRAE, or rPRAE with the joint
-schedule: the ablation) with one embeddings on one fold for one seed. Its
+A run is one training of one model (rPRAE with the preset's schedule, PRAE, or
+rPRAE with the other schedule: the ablation) with one embeddings on one fold for one seed. Its
 folder ``OUT/runs/<name>/`` holds what `rprae train` writes (checkpoint.pt,
 log.jsonl) and evaluation.json once evaluated. Imported by reproduce, report
 and figures; imports none of them.
@@ -29,11 +29,12 @@ class RunSpec:
     embeddings: str
     fold: int
     seed: int = 0
+    ablation: bool = False  # rPRAE with the schedule its preset does not have
 
     @property
     def label(self) -> str:
-        """rprae, prae or rprae-joint (the ablation)."""
-        return self.model if self.schedule == "alternate" else f"{self.model}-{self.schedule}"
+        """rprae, prae, or rprae-joint / rprae-alternate (the ablation)."""
+        return f"{self.model}-{self.schedule}" if self.ablation else self.model
 
     @property
     def name(self) -> str:
@@ -84,14 +85,22 @@ def plan(
     folds: Sequence[int] = FOLDS,
     ablation: str | None = EMBEDDINGS[0],
     seeds: Sequence[int] = (0,),
+    schedule: Schedule = "alternate",
 ) -> list[RunSpec]:
-    """For every seed: rPRAE and PRAE for every embeddings and fold, and the joint-schedule
-    ablation with `ablation`'s embeddings."""
+    """For every seed: rPRAE (trained with `schedule`, its preset's) and PRAE for every embeddings and fold,
+    and the ablation, rPRAE with the other schedule, with `ablation`'s embeddings. PRAE has no retrofit layer
+    to schedule: its runs are "alternate" under every preset."""
+    other: Schedule = "joint" if schedule == "alternate" else "alternate"
     runs = []
     for seed in seeds:
-        runs += [RunSpec(m, "alternate", e, k, seed) for k in folds for e in embeddings for m in ("rprae", "prae")]
+        runs += [
+            RunSpec(m, schedule if m == "rprae" else "alternate", e, k, seed)
+            for k in folds
+            for e in embeddings
+            for m in ("rprae", "prae")
+        ]
         if ablation is not None:
-            runs += [RunSpec("rprae", "joint", ablation, k, seed) for k in folds]
+            runs += [RunSpec("rprae", other, ablation, k, seed, ablation=True) for k in folds]
     return runs
 
 

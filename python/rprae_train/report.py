@@ -21,7 +21,12 @@ from rprae_train.plan import Backend, RunSpec, Settings
 from rprae_train.results import N_UNSEEN, RunResult
 
 Pick = Callable[[RunResult], float]
-LABELS = {"rprae": "rPRAE", "prae": "PRAE", "rprae-joint": "rPRAE, joint schedule (ablation)"}
+LABELS = {
+    "rprae": "rPRAE",
+    "prae": "PRAE",
+    "rprae-joint": "rPRAE, joint schedule (ablation)",
+    "rprae-alternate": "rPRAE, Algorithm 1 (ablation)",
+}
 SPLITS = (("train", "training actions"), ("test", "test actions"))
 
 
@@ -181,7 +186,7 @@ def _header(ctx: Context) -> str:
             f"{platform.machine()}, {_cpus()} CPUs.",
             "",
             f"- Preset `{s.preset}`: model {preset.model.to_dict()}; training {preset.train.to_dict()} "
-            "(PRAE: the same without the retrofit layer; the ablation: schedule `joint`).",
+            f"(PRAE: the same without the retrofit layer; the ablation: schedule `{_other(preset.train.schedule)}`).",
             f"- Seeds {sorted({r.seed for r in ctx.runs})}; folds {folds}; {len(ctx.runs)} runs, {_where(ctx)}.",
             f"- Training time, summed over runs (each run's iterations): {train_total / 60:.1f} "
             f"min; wall time of the invocation that wrote this report: {ctx.seconds / 60:.1f} "
@@ -222,8 +227,8 @@ def _command(ctx: Context) -> str:
     """The `rprae reproduce` invocation that plans these runs."""
     s = ctx.settings
     folds = ",".join(str(k) for k in sorted({r.fold for r in ctx.runs}))
-    embeddings = ",".join(dict.fromkeys(r.embeddings for r in ctx.runs if r.schedule == "alternate"))
-    ablation = next((r.embeddings for r in ctx.runs if r.schedule == "joint"), "none")
+    embeddings = ",".join(dict.fromkeys(r.embeddings for r in ctx.runs if not r.ablation))
+    ablation = next((r.embeddings for r in ctx.runs if r.ablation), "none")
     seeds = ",".join(str(k) for k in sorted({r.seed for r in ctx.runs}))
     report = "" if s.report == "report.md" else f" --report {s.report}"
     device = "" if s.device == "cpu" else f" --device {s.device}"
@@ -232,6 +237,10 @@ def _command(ctx: Context) -> str:
         f"--embeddings {embeddings} --ablation {ablation} --seeds {seeds} --jobs {ctx.jobs}{device}{report}"
         f"{ctx.backend.arguments()}"
     )
+
+
+def _other(schedule: str) -> str:
+    return "joint" if schedule == "alternate" else "alternate"
 
 
 def _cpus() -> int:
@@ -292,7 +301,8 @@ def _protocol(ctx: Context) -> str:
             "pairs that share the action pattern and the description's groups are not treated "
             "as unpaired; the embeddings are GloVe 6B 50d or word vectors of a sentence encoder, "
             "not the paper's word2vec 300d (GoogleNews), which cannot be obtained here;"
-            f"{_stop_and_clip(ctx)} the `{ctx.settings.preset}` preset{size};{_noise(ctx)} {_over(ctx)}.",
+            f"{_stop_and_clip(ctx)} the `{ctx.settings.preset}` preset{size};{_recipe(ctx)}{_noise(ctx)} "
+            f"{_over(ctx)}.",
         ]
     )
 
@@ -312,6 +322,25 @@ def _stop_and_clip(ctx: Context) -> str:
         parts.append(
             f" the global gradient norm of the part an iteration updates is clipped to {t.grad_clip:g} "
             "(`TrainConfig.grad_clip`);"
+        )
+    return "".join(parts)
+
+
+def _recipe(ctx: Context) -> str:
+    """What the preset's rPRAE changes in the paper's retrofit layer and Algorithm 1, if anything."""
+    from rprae_train import config
+
+    p = config.PRESETS[ctx.settings.preset]
+    parts = []
+    if p.model.retrofit_residual:
+        parts.append(
+            " rPRAE's retrofit layer is residual, x + layers(x) with the last layer zero at first, so that it "
+            "starts as the identity (`ModelConfig.retrofit_residual`);"
+        )
+    if p.train.schedule == "joint":
+        parts.append(
+            " rPRAE updates the retrofit layer and the autoencoders on every iteration (the joint schedule), "
+            "not alternately as in Algorithm 1, which is the ablation here;"
         )
     return "".join(parts)
 
