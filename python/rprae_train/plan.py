@@ -90,7 +90,7 @@ def plan(
     """For every seed: rPRAE (trained with `schedule`, its preset's) and PRAE for every embeddings and fold,
     and the ablation, rPRAE with the other schedule, with `ablation`'s embeddings. PRAE has no retrofit layer
     to schedule: its runs are "alternate" under every preset."""
-    other: Schedule = "joint" if schedule == "alternate" else "alternate"
+    other = other_schedule(schedule)
     runs = []
     for seed in seeds:
         runs += [
@@ -102,6 +102,11 @@ def plan(
         if ablation is not None:
             runs += [RunSpec("rprae", other, ablation, k, seed, ablation=True) for k in folds]
     return runs
+
+
+def other_schedule(schedule: Schedule) -> Schedule:
+    """The ablation's schedule for a preset of `schedule`."""
+    return "joint" if schedule == "alternate" else "alternate"
 
 
 def iterations(log: Path) -> int:

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from rprae_train import paper
-from rprae_train.plan import Backend, RunSpec, Settings
+from rprae_train.plan import Backend, RunSpec, Settings, other_schedule
 from rprae_train.results import N_UNSEEN, RunResult
 
 Pick = Callable[[RunResult], float]
@@ -186,7 +186,8 @@ def _header(ctx: Context) -> str:
             f"{platform.machine()}, {_cpus()} CPUs.",
             "",
             f"- Preset `{s.preset}`: model {preset.model.to_dict()}; training {preset.train.to_dict()} "
-            f"(PRAE: the same without the retrofit layer; the ablation: schedule `{_other(preset.train.schedule)}`).",
+            "(PRAE: the same without the retrofit layer; the ablation: schedule "
+            f"`{other_schedule(preset.train.schedule)}`).",
             f"- Seeds {sorted({r.seed for r in ctx.runs})}; folds {folds}; {len(ctx.runs)} runs, {_where(ctx)}.",
             f"- Training time, summed over runs (each run's iterations): {train_total / 60:.1f} "
             f"min; wall time of the invocation that wrote this report: {ctx.seconds / 60:.1f} "
@@ -237,10 +238,6 @@ def _command(ctx: Context) -> str:
         f"--embeddings {embeddings} --ablation {ablation} --seeds {seeds} --jobs {ctx.jobs}{device}{report}"
         f"{ctx.backend.arguments()}"
     )
-
-
-def _other(schedule: str) -> str:
-    return "joint" if schedule == "alternate" else "alternate"
 
 
 def _cpus() -> int:
