@@ -337,7 +337,7 @@ def _recipe(ctx: Context) -> str:
     if p.train.schedule == "joint":
         parts.append(
             " rPRAE updates the retrofit layer and the autoencoders on every iteration (the joint schedule), "
-            "not alternately as in Algorithm 1, which is the ablation here;"
+            "not alternately as in Algorithm 1 (the schedule of this preset's ablation);"
         )
     return "".join(parts)
 
