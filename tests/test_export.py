@@ -14,7 +14,7 @@ import pytest
 import torch
 
 from rprae_rt import _arrays, nao
-from rprae_train import checkpoint
+from rprae_train import checkpoint, export
 from rprae_train.model import BOS_EOS_ID
 from rprae_train.synonyms import GROUPS, TOKENS
 
@@ -92,7 +92,7 @@ def test_the_export_script_and_command_refuse_a_missing_checkpoint(tmp_path, com
 
 
 def test_a_checkpoint_that_stores_its_scenes_exports_without_the_dataset(tiny_bundle, tmp_path):
-    from rprae_train import embeddings, export
+    from rprae_train import embeddings
 
     ckpt, bundle = tiny_bundle
     manifest = export.export_bundle(ckpt, embeddings.load(), None, tmp_path / "b", n_frequent=300)
@@ -139,7 +139,6 @@ def sentence_encoder_run(nao_data, tmp_path_factory):
 
 def test_a_sentence_encoder_bundle_carries_its_word_encoder_and_acts_on_any_word(sentence_encoder_run, tmp_path):
     import rprae_rt
-    from rprae_train import export
 
     ckpt, emb = sentence_encoder_run
     manifest = json.loads(export.export_bundle(ckpt, emb, None, tmp_path / "b", n_frequent=100).read_text())
@@ -152,7 +151,7 @@ def test_a_sentence_encoder_bundle_carries_its_word_encoder_and_acts_on_any_word
 
 def test_a_bundle_exported_without_the_encoder_can_be_given_it(sentence_encoder_run, tiny_bundle, tmp_path):
     from rprae_rt.bundle import read
-    from rprae_train import embeddings, export
+    from rprae_train import embeddings
 
     ckpt, emb = sentence_encoder_run
     export.export_bundle(ckpt, emb, None, tmp_path / "b", encoder=False)
@@ -195,3 +194,11 @@ def test_a_residual_retrofit_layer_is_exported_with_its_identity_path(nao_data, 
     got = session(tmp_path / "bundle", "retrofit.onnx").run(None, {"vectors": vectors.numpy()})[0]
     np.testing.assert_allclose(got, expected, atol=TOL, rtol=0)
     assert np.abs(got - vectors.numpy()).max() < 0.5  # near the identity after 3 steps: the path is there
+
+
+@pytest.mark.parametrize("dim", [50, 384])
+def test_the_table_beside_a_word_encoder_keeps_its_byte_budget_whatever_the_dimension(dim):
+    words = export.table_words(dim, encoder=True)
+    assert words * dim * 2 <= export.ENCODER_TABLE_BYTES < (words + 1) * dim * 2
+    assert export.table_words(384, encoder=True) == 1_000
+    assert export.table_words(dim, encoder=False) == export.TABLE_WORDS

@@ -57,3 +57,14 @@ def test_the_pca_is_kept_beside_the_table_and_recomputed_the_same_when_missing(s
 def test_fixed_tables_have_no_encoder():
     with pytest.raises(ValueError, match="are a fixed table: only the sentence encoder's embed other words"):
         embeddings.load().projection()
+
+
+def test_the_full_384_dimensional_table_has_an_encoder_too(tmp_path):
+    emb = embeddings.sentence_encoder(words=100, cache=tmp_path)
+    entry = word_encoder.export(emb, tmp_path, OPSET)
+    encoder = WordEncoder(tmp_path / entry.graph, tmp_path / entry.tokenizer)
+    words = list(emb.vectors.index_to_key)
+    got = encoder(words)
+    assert got.shape == (len(words), 384)
+    cos = _cosines(got, emb.table(words))
+    assert np.median(cos) >= 0.985 and cos.min() >= 0.9  # a PCA keeps less of the int8 noise: 0.99 above

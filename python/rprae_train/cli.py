@@ -322,8 +322,8 @@ def register_export(sub: Any) -> None:
     p.add_argument(
         "--words",
         type=positive,
-        help="frequent words in the bundle's table beside the 40 of the dataset (default 20,000 with a word "
-        "encoder, 50,000 without)",
+        help="frequent words in the bundle's table beside the 40 of the dataset (default: with a word encoder "
+        "as many as fit 768 kB, 1,000 of 384 dimensions; 50,000 without)",
     )
     p.add_argument(
         "--no-word-encoder",
@@ -375,7 +375,11 @@ def register_add_word_encoder(sub: Any) -> None:
     )
     p.add_argument("bundle", help="the bundle folder; its graphs stay, its table and manifest are rewritten")
     p.add_argument("--embeddings", help="where the bundle's embeddings are (default: the name it records)")
-    p.add_argument("--words", type=positive, help="frequent words in the table beside the 40 (default 20,000)")
+    p.add_argument(
+        "--words",
+        type=positive,
+        help="frequent words in the table beside the 40 (default: as many as fit 768 kB, 1,000 of 384 dimensions)",
+    )
     p.set_defaults(run=_needs_training_tools(add_word_encoder_command))
 
 

@@ -79,6 +79,12 @@ class Projection:
     def identity(cls, dim: int) -> Projection:
         return cls(np.zeros(dim, np.float32), np.eye(dim))
 
+    @property
+    def is_identity(self) -> bool:
+        return self.components.shape[0] == self.components.shape[1] and bool(
+            np.all(self.mean == 0) and np.array_equal(self.components, np.eye(len(self.components)))
+        )
+
     @classmethod
     def fit(cls, table: np.ndarray, dim: int) -> Projection:
         """The PCA of `table` (N, 384) to `dim` components (centred)."""

@@ -16,7 +16,7 @@ vectors of the dataset's words and the most frequent words of the
 embeddings (float16), the scenes (mean initial image per cube arrangement),
 and the initial posture (mean first row). With the sentence encoder's
 embeddings it holds the encoder too (rprae_train.word_encoder), which embeds
-any word outside the table; the table is then smaller (`TABLE_WORDS`), as
+any word outside the table; the table is then smaller (`table_words`), as
 the encoder takes 1-2 ms a word where the table takes nothing.
 """
 
@@ -44,7 +44,14 @@ from rprae_train.model import DESCRIPTION_LENGTH, RPRAE
 from rprae_train.synonyms import BOS_EOS, COLORS, PARTS_OF_SPEECH, TOKENS, WORDS, group_of
 
 OPSET = 17
-TABLE_WORDS = {False: 50_000, True: 20_000}  # frequent words in the table, without / with a word encoder
+TABLE_WORDS = 50_000  # frequent words in the table of a bundle without a word encoder
+ENCODER_TABLE_BYTES = 768_000  # the float16 table beside a word encoder: 1,000 words of 384 dimensions
+
+
+def table_words(dim: int, encoder: bool) -> int:
+    """How many frequent words a bundle's table holds by default: beside a word encoder, as many as fit
+    `ENCODER_TABLE_BYTES` (the encoder's 23 MB and the table share the bundle's 30 MB)."""
+    return ENCODER_TABLE_BYTES // (2 * dim) if encoder else TABLE_WORDS
 
 
 class _Retrofit(nn.Module):
@@ -210,7 +217,7 @@ def export_bundle(
 ) -> Path:
     """Write the bundle folder `out` (its manifest last, atomically); returns the manifest's path.
 
-    The table holds the 40 words and `n_frequent` frequent ones (default `TABLE_WORDS`); `encoder` adds the
+    The table holds the 40 words and `n_frequent` frequent ones (default `table_words`); `encoder` adds the
     word encoder when `emb` is the sentence encoder's. The scenes and the initial posture come from the
     checkpoint, or from `recordings` for a checkpoint written before it stored them."""
     model, meta = checkpoint.load_model(ckpt)
@@ -274,7 +281,7 @@ def _vocabulary(
 ) -> tuple[list[str], WordEncoder | None]:
     """Write the table (and the word encoder) into `out`: the table's words, the encoder's manifest entry."""
     encoder = encoder and emb.from_sentence_encoder
-    words = frequent_words(emb, TABLE_WORDS[encoder] if n_frequent is None else n_frequent)
+    words = frequent_words(emb, table_words(emb.dim, encoder) if n_frequent is None else n_frequent)
     with atomic(out / "embeddings.npy") as tmp, open(tmp, "wb") as f:
         np.save(f, emb.table(words).astype(np.float16))
     return words, word_encoder.export(emb, out, OPSET) if encoder else None

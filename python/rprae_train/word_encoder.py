@@ -46,6 +46,7 @@ class _WordEncoder(nn.Module):
         self.transformer = transformer
         self.register_buffer("mean", torch.from_numpy(np.asarray(projection.mean, np.float32)))
         self.register_buffer("components", torch.from_numpy(np.asarray(projection.components.T, np.float32)))
+        self.project = not projection.is_identity  # the full 384-d table: a 384 x 384 identity is 150 kB of graph
 
     def forward(self, input_ids: torch.Tensor, attention_mask: torch.Tensor) -> torch.Tensor:
         states = self.transformer(
@@ -54,6 +55,8 @@ class _WordEncoder(nn.Module):
         mask = attention_mask.unsqueeze(-1).to(states.dtype)
         pooled = (states * mask).sum(dim=1) / mask.sum(dim=1).clamp(min=1e-9)
         unit = nn.functional.normalize(pooled, dim=1)
+        if not self.project:
+            return unit
         vectors: torch.Tensor = (unit - self.mean) @ self.components
         return vectors
 
