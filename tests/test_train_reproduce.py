@@ -44,6 +44,7 @@ def test_report_has_every_table_figure_and_run(reproduction):
     for word in ("tardily", "rapidly", "amber", "jostle"):  # word set 4
         assert f"| {word} | 4 |" in report
     assert "nan" not in report.lower()
+    assert "'embed_dim': 50" not in report  # the input size is the embeddings', stated beside them, not the preset's
 
 
 def test_every_table_puts_the_papers_values_beside_ours(reproduction):

@@ -185,7 +185,7 @@ def _header(ctx: Context) -> str:
             f"on {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, Python {platform.python_version()}, "
             f"{platform.machine()}, {_cpus()} CPUs.",
             "",
-            f"- Preset `{s.preset}`: model {preset.model.to_dict()}; training {preset.train.to_dict()} "
+            f"- Preset `{s.preset}`: model {_model_config(preset.model.to_dict())}; training {preset.train.to_dict()} "
             "(PRAE: the same without the retrofit layer; the ablation: schedule "
             f"`{other_schedule(preset.train.schedule)}`).",
             f"- Seeds {sorted({r.seed for r in ctx.runs})}; folds {folds}; {len(ctx.runs)} runs, {_where(ctx)}.",
@@ -222,6 +222,11 @@ def _paper_note() -> str:
         "(percentage points for rates). The paper's Table VI is a real NAO's playback; "
         "ours is the proxy (see Protocol)."
     )
+
+
+def _model_config(model: dict[str, Any]) -> dict[str, Any]:
+    """The preset's model; its input size is each run's embeddings' (below), not the preset's placeholder."""
+    return {**model, "embed_dim": "the embeddings' dimension"}
 
 
 def _command(ctx: Context) -> str:
