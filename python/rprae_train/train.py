@@ -292,6 +292,7 @@ def _train(trainer: Trainer, run: Run, out: Path, resume: bool, progress: bool) 
         disable=not progress,
         dynamic_ncols=True,
     )
+    shown: dict[str, float] = {}  # Algorithm 1's retrofit phases have no action loss: the bar keeps the last one
     with open(log, "a") as f:
         while trainer.iteration < total:
             start = time.perf_counter()
@@ -300,10 +301,11 @@ def _train(trainer: Trainer, run: Run, out: Path, resume: bool, progress: bool) 
                 json.dumps({"iteration": trainer.iteration, **values, "seconds": time.perf_counter() - start}) + "\n"
             )
             bar.update(1)
+            shown.update(values)
             bar.set_postfix(
-                dsc=f"{values['description']:.3f}",
-                act=f"{values.get('action', float('nan')):.4f}",
-                bind=f"{values['binding']:.3f}",
+                dsc=f"{shown['description']:.3f}",
+                act=f"{shown.get('action', float('nan')):.4f}",
+                bind=f"{shown['binding']:.3f}",
             )
             if trainer.iteration % trainer.cfg.checkpoint_every == 0 or trainer.iteration == total:
                 f.flush()
