@@ -152,10 +152,10 @@ sys.exit(main({argv!r}))
 def test_ground_says_how_each_word_reads_and_where_its_vector_came_from():
     import json
 
-    res = rprae("ground", "crimson", "unhurriedly", "--json")
+    res = rprae("ground", "black", "unhurriedly", "--json")  # a frequent word, in the table; a rare one
     assert res.returncode == 0, res.stderr
-    crimson, unhurriedly = json.loads(res.stdout)
-    assert crimson["word"] == "crimson" and not crimson["encoded"] and unhurriedly["encoded"]
+    black, unhurriedly = json.loads(res.stdout)
+    assert black["word"] == "black" and not black["encoded"] and unhurriedly["encoded"]
     text = rprae("ground", "unhurriedly").stdout
     assert text.startswith("'unhurriedly' -> adverb") and "embedded by the word encoder" in text
 

@@ -44,30 +44,28 @@ def test_a_command_with_words_never_paired_with_actions_is_grounded():
     assert [g.word for g in a.grounding] == ["thrust", "cardinal", "swiftly"] and all(
         g.nearest in trained for g in a.grounding
     )
-    scarlet = rprae_rt.act("shove scarlet swiftly", scene=("red", "green"))  # outside Table I, in the table
-    assert [default.model().manifest.groups[g.nearest] for g in scarlet.grounding] == ["push", "red", "fast"]
+    crimson = rprae_rt.act("shove crimson hastily", scene=("red", "green"))  # two words outside Table I
+    assert [default.model().manifest.groups[g.nearest] for g in crimson.grounding] == ["push", "red", "fast"]
 
 
 def test_a_weakly_grounded_word_is_refused_with_its_best_guesses_unless_not_strict():
     threshold = default.model().manifest.refusal.threshold
-    with pytest.raises(ValueError, match=r"'shove crimson swiftly' is refused: .* read 'crimson' at similarity 0\.5"):
-        rprae_rt.act("shove crimson swiftly", scene=("red", "green"))
-    guessed = rprae_rt.act("shove crimson swiftly", scene=("red", "green"), strict=False)
-    crimson = guessed.grounding[1]
-    assert (
-        crimson.similarity < threshold and crimson.group == "red" and crimson.guesses[0] == ("red", crimson.similarity)
-    )
-    assert len({default.model().manifest.groups[w] for w, _ in crimson.guesses}) == 3
+    with pytest.raises(ValueError, match=r"'push red briskly' is refused: .* read 'briskly' at similarity 0\.8"):
+        rprae_rt.act("push red briskly", scene=("red", "green"))
+    guessed = rprae_rt.act("push red briskly", scene=("red", "green"), strict=False)
+    briskly = guessed.grounding[2]
+    assert briskly.similarity < threshold and briskly.guesses[0] == (briskly.nearest, briskly.similarity)
+    assert len({default.model().manifest.groups[w] for w, _ in briskly.guesses}) == 3
     assert rprae_rt.act("shove reddish swiftly", scene=("red", "green")).words[1] == "reddish"  # Table I: never weak
 
 
 def test_a_word_that_reads_as_a_part_of_speech_already_given_is_refused_naming_how_each_word_read():
     with pytest.raises(
         ValueError,
-        match=r"gives 2 words for the verb \('shove' and 'hastily'\).* 'hastily' -> verb pull "
-        r"\(nearest trained word 'pull', similarity 0.3",
+        match=r"gives 2 words for the adjective \('nudge' and 'red'\).* 'nudge' -> adjective red "
+        r"\(nearest trained word 'coral', similarity 0.7",
     ):
-        rprae_rt.act("shove crimson hastily", scene=("red", "green"))
+        rprae_rt.act("nudge red gently", scene=("red", "green"))
 
 
 VERBS, SPEEDS = ("push", "pull", "slide"), ("slowly", "fast")

@@ -24,7 +24,7 @@ def test_the_shipped_encoder_gives_the_tables_vectors(model):
     encoded = model.word_encoder()(words)
     table = np.stack([model._vector(w) for w in words])
     cos = (encoded * table).sum(1) / np.linalg.norm(encoded, axis=1) / np.linalg.norm(table, axis=1)
-    assert np.median(cos) >= 0.99 and cos.min() >= 0.9
+    assert np.median(cos) >= 0.985 and cos.min() >= 0.95  # int8 weights; 0.989 / 0.975 over all 384 dimensions
 
 
 def test_every_thesaurus_word_has_a_vector(model):
