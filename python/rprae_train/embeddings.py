@@ -81,9 +81,7 @@ class Projection:
 
     @property
     def is_identity(self) -> bool:
-        return self.components.shape[0] == self.components.shape[1] and bool(
-            np.all(self.mean == 0) and np.array_equal(self.components, np.eye(len(self.components)))
-        )
+        return not self.mean.any() and np.array_equal(self.components, np.eye(len(self.components)))
 
     @classmethod
     def fit(cls, table: np.ndarray, dim: int) -> Projection:
