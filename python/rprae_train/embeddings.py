@@ -131,6 +131,15 @@ class Embeddings:
             raise MissingWordsError(missing, self.name)
         return np.stack([self.bos_eos() if w == BOS_EOS else np.asarray(self.vectors[w], np.float32) for w in words])
 
+    def some(self, words: Sequence[str]) -> dict[str, np.ndarray]:
+        """word -> (dim,) vector for each of `words` that has one: its row, else, for the sentence encoder,
+        the word embedded and projected as the rows are (what a bundle's word encoder gives it)."""
+        found = {w: self.table([w])[0] for w in words if w in self}
+        missing = [w for w in dict.fromkeys(words) if w not in found]
+        if missing and self.from_sentence_encoder:
+            found.update(zip(missing, self.projection().apply(_encode(missing))))
+        return found
+
     def bos_eos(self) -> np.ndarray:
         """The fixed (dim,) BOS/EOS vector: seeded Gaussian direction, the words' mean norm."""
         if self._bos_eos is None:
