@@ -123,6 +123,15 @@ class TestSentenceEncoder:
         assert cosine(full, "emerald", "green") > cosine(full, "emerald", "pull")
         assert cosine(full, "shove", "push") > cosine(full, "shove", "yellow")
 
+    def test_some_embeds_a_word_outside_the_table_as_the_table_would(self, full, glove):
+        word = "vermilion"
+        assert word not in full and "quickly" in full
+        vecs = full.some(["quickly", word])
+        assert np.allclose(vecs["quickly"], full.table(["quickly"])[0], atol=1e-5)
+        red, pull = full.table(["red", "pull"]) / np.linalg.norm(full.table(["red", "pull"]), axis=1, keepdims=True)
+        assert vecs[word].shape == (384,) and vecs[word] @ red > vecs[word] @ pull
+        assert glove.some(["red", "notaglovewordxyz"]).keys() == {"red"}  # a fixed table leaves it out
+
     def test_pca_reduces_and_the_table_is_cached(self, tmp_path):
         small = embeddings.sentence_encoder(words=100, dim=12, cache=tmp_path)
         assert small.dim == 12 and (tmp_path / "minilm-l6-v2-100-12.bin").is_file()
