@@ -49,7 +49,7 @@ def test_the_retrofit_layer_learns_at_the_autoencoders_rate_unless_told():
             TrainConfig(retrofit_lr=bad)
 
 
-def test_the_cli_sets_weights_and_the_stop_gradient_of_a_run(tmp_path):
+def test_the_cli_sets_weights_the_stop_gradient_and_n_ini_of_a_run(tmp_path):
     from rprae_rt import cli
     from rprae_train import checkpoint
 
@@ -72,10 +72,23 @@ def test_the_cli_sets_weights_and_the_stop_gradient_of_a_run(tmp_path):
         "--quiet",
     ]
     assert (
-        cli.main([*args, "--out", str(tmp_path / "a"), "--loss-weights", "stop=0.1", "--stop-gradient", "shared"]) == 0
+        cli.main(
+            [
+                *args,
+                "--out",
+                str(tmp_path / "a"),
+                "--loss-weights",
+                "stop=0.1",
+                "--stop-gradient",
+                "shared",
+                "--n-ini",
+                "7",
+            ]
+        )
+        == 0
     )
     stored = TrainConfig.from_dict(checkpoint.read(tmp_path / "a" / "checkpoint.pt")["train_config"])
-    assert stored.loss_weights == LossWeights(stop=0.1) and not stored.detach_stop
+    assert stored.loss_weights == LossWeights(stop=0.1) and not stored.detach_stop and stored.n_ini == 7
     assert cli.main([*args, "--out", str(tmp_path / "b"), "--loss-weights", "stop=-1"]) == 2
 
 

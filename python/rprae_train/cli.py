@@ -96,6 +96,12 @@ def register_train(sub: Any) -> None:
         help="an experiment: Algorithm 1 until iteration N, then every part updated at every iteration",
     )
     p.add_argument(
+        "--n-ini",
+        type=positive,
+        metavar="N",
+        help="Algorithm 1's n_ini: the autoencoders alone for the first N iterations (default the preset's, 1)",
+    )
+    p.add_argument(
         "--retrofit-lr",
         type=float,
         metavar="LR",
@@ -144,6 +150,7 @@ def train_command(args: argparse.Namespace) -> int:
             "iterations",
             "schedule",
             "joint_from",
+            "n_ini",
             "retrofit_lr",
             "threads",
             "checkpoint_every",
