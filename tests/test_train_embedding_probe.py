@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 
 from rprae_train import embedding_probe
 from rprae_train.synonyms import GROUPS, WORDS, group_of
@@ -52,3 +53,10 @@ def test_the_command_probes_a_users_file_and_counts_the_words_it_lacks(tmp_path,
     assert cli.main(["probe-embeddings", "--embeddings", str(path), "--thesaurus", str(thesaurus)]) == 0
     row = next(line for line in capsys.readouterr().out.splitlines() if line.startswith(f"| {path}"))
     assert row.split(" | ")[1:] == ["40/40 (100%)", "40/40 (100%)", "3/4 (75%)", "3/4 (75%)", "1 |"]
+
+
+def test_embeddings_without_a_table_i_word_are_refused_by_name():
+    space = _space(noise=0.1)
+    del space["tawny"]
+    with pytest.raises(ValueError, match="no vector for the Table I words tawny"):
+        embedding_probe.held_out(space)

@@ -24,7 +24,7 @@ import numpy as np
 
 from rprae_train.synonyms import N_SETS, WORDS, group_of, word_set
 
-C = 10.0  # the logistic regression's inverse regularisation; 1 and 100 give the same counts within 2 on MiniLM
+C = 10.0  # the logistic regression's inverse regularisation; on MiniLM, C in 1..100 moves a count by at most 4 words
 
 
 @dataclass(frozen=True)
@@ -39,6 +39,9 @@ class Score:
 
 def score(vecs: Mapping[str, np.ndarray], trained: Sequence[str], probes: Mapping[str, str]) -> Score:
     """Both readings of `probes` (word -> its true group) against the `trained` words of Table I."""
+    lacking = [w for w in trained if w not in vecs]
+    if lacking:
+        raise ValueError(f"no vector for the Table I words {', '.join(lacking)}: these embeddings cannot be probed")
     train = _unit(np.stack([vecs[w] for w in trained]))
     labels = [group_of(w) for w in trained]
     have = [w for w in probes if w in vecs]
