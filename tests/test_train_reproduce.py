@@ -147,6 +147,9 @@ def test_a_folder_of_evaluations_alone_continues_the_reproduction(reproduction, 
 
     assert tables(kept / "report.md") == tables(reproduction / "report.md")
     assert "](figures/trajectories.png)" in tables(kept / "report.md")
+    assert cli.main([*tiny_reproduction(nao_data, kept, jobs=1), "--report", "other.md"]) == 0
+    figures = (kept / "other.md").read_text().split("## Figures", 1)[1]
+    assert "None: they are drawn from the checkpoint of `runs/rprae-" in figures and "not in this folder" in figures
 
 
 def test_an_evaluation_trained_under_another_recipe_is_refused(reproduction, nao_data, tmp_path):

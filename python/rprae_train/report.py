@@ -785,9 +785,14 @@ def _met(ok: bool) -> str:
 
 
 def _figures(ctx: Context) -> str:
-    if not ctx.figures:
+    first = next((r for r in ctx.runs if r.label == "rprae"), None)
+    if first is None:
         return "## Figures\n\nNone: the plan has no rPRAE run."
-    first = next(r for r in ctx.runs if r.label == "rprae")
+    if not ctx.figures:
+        return (
+            f"## Figures\n\nNone: they are drawn from the checkpoint of `runs/{first.name}`, which is not in this "
+            f"folder, and {ctx.settings.figures.name}/ holds none drawn before."
+        )
     names = {
         "cosine": "Cosine similarity of the 41 tokens' embeddings, pre-trained and retrofitted, "
         "ordered by synonym group (the paper's Figs. 5 and 6)",
