@@ -82,5 +82,8 @@ def test_training_package_ships_in_the_same_distribution_and_registers_its_comma
     from importlib.metadata import distribution
 
     commands = {e.name: e.value for e in distribution("rprae").entry_points if e.group == "rprae.commands"}
-    names = ("train", "evaluate", "reproduce", "export", "add-word-encoder", "synonyms", "set-threshold")
+    names = (
+        *("train", "evaluate", "reproduce", "export", "add-word-encoder"),
+        *("synonyms", "set-threshold", "probe-embeddings"),
+    )
     assert commands == {c: f"rprae_train.cli:register_{c.replace('-', '_')}" for c in names}

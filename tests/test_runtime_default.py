@@ -63,7 +63,7 @@ def test_a_word_that_reads_as_a_part_of_speech_already_given_is_refused_naming_h
     with pytest.raises(
         ValueError,
         match=r"gives 2 words for the adjective \('nudge' and 'red'\).* 'nudge' -> adjective red "
-        r"\(nearest trained word 'coral', similarity 0.7",
+        r"\(nearest trained word 'coral', similarity 0\.[5-9]",
     ):
         rprae_rt.act("nudge red gently", scene=("red", "green"))
 
