@@ -112,9 +112,9 @@ def test_the_train_command_refuses_counts_below_one(tmp_path, capsys):
 
 
 def test_prae_trains_alike_under_presets_that_differ_only_in_the_retrofit_layer_it_does_not_have():
-    """So that one set of PRAE runs is the baseline of cpu, cpu-noise and cpu-residual (rprae_train.runs)."""
+    """So that one set of PRAE runs is the baseline of cpu, cpu-noise, cpu-residual and cpu-warm (rprae_train.runs)."""
     cpu = config.preset("cpu", model="prae", embed_dim=50)
-    for name in ("cpu-noise", "cpu-residual", "cpu-residual-noise"):
+    for name in ("cpu-noise", "cpu-residual", "cpu-residual-noise", "cpu-warm"):
         assert config.preset(name, model="prae", embed_dim=50) == replace(cpu, name=name)
         assert config.preset(name, embed_dim=50) != replace(config.preset("cpu", embed_dim=50), name=name)
 

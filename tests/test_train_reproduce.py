@@ -270,3 +270,4 @@ def test_the_protocol_states_a_residual_retrofit_layer_and_the_joint_schedule_wh
     assert recipe("cpu") == "" and recipe("cpu-noise") == ""
     assert "residual" in recipe("cpu-residual") and "joint schedule" not in recipe("cpu-residual")
     assert "residual" in recipe("cpu-residual-noise") and "the joint schedule" in recipe("cpu-residual-noise")
+    assert "alone for the first 2,000 iterations" in recipe("cpu-warm") and "residual" not in recipe("cpu-warm")

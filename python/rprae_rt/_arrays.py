@@ -1,4 +1,5 @@
-"""Turning user input into the arrays the native module takes, with errors that name the argument."""
+"""Turning user input into the arrays the native module takes, with errors that name the argument; and the
+few array operations the runtime and training share."""
 
 from __future__ import annotations
 
@@ -74,3 +75,9 @@ def pad(trajectories: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     for k, t in enumerate(trajectories):
         padded[k, : len(t)] = t
     return padded, lengths
+
+
+def unit_rows(x: np.ndarray) -> np.ndarray:
+    """(..., E) -> the same rows scaled to length 1 (a zero row stays zero), so that products of rows are cosines."""
+    unit: np.ndarray = x / np.maximum(np.linalg.norm(x, axis=-1, keepdims=True), 1e-12)
+    return unit

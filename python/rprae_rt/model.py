@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from rprae_rt import _arrays, reading
+from rprae_rt._arrays import unit_rows
 from rprae_rt.bundle import GRAPHS, Bundle, read
 from rprae_rt.manifest import N_JOINTS
 from rprae_rt.reading import Grounding
@@ -59,10 +60,10 @@ class Model:
         self._reads_as = {w: (g, m.part_of_speech(g)) for w, g in m.groups.items()}  # word -> (group, part of speech)
         pretrained = self._embed(self._trained)
         self._pretrained_centre = pretrained.mean(axis=0)
-        self._pretrained_unit = _unit(pretrained - self._pretrained_centre)
+        self._pretrained_unit = unit_rows(pretrained - self._pretrained_centre)
         trained = self._retrofit(pretrained)
         self._centre = trained.mean(axis=0)  # the direction every retrofitted word shares
-        self._trained_unit = _unit(trained - self._centre)
+        self._trained_unit = unit_rows(trained - self._centre)
 
     @property
     def scenes(self) -> list[tuple[str, str]]:
@@ -145,7 +146,7 @@ class Model:
         words, _ = self._read(text)
         if not words:
             return ()
-        sims = _unit(self._embed(words) - self._pretrained_centre) @ self._pretrained_unit.T
+        sims = unit_rows(self._embed(words) - self._pretrained_centre) @ self._pretrained_unit.T
         return tuple(self._trained[int(k)] for k in sims.argmax(axis=1))
 
     def held_out(self) -> tuple[Grounding, ...]:
@@ -179,13 +180,13 @@ class Model:
             pairs[f"{part}s: between groups"] = of_part & ~same_group
         out = {}
         for space, vectors in (("pre-trained", pretrained), ("retrofitted", self._retrofit(pretrained))):
-            unit = _unit(vectors - vectors.mean(axis=0))
+            unit = unit_rows(vectors - vectors.mean(axis=0))
             cos = unit @ unit.T
             out[space] = {name: float(cos[mask].mean()) for name, mask in pairs.items()}
         return out
 
     def _ground(self, words: list[str], embedded: np.ndarray) -> tuple[Grounding, ...]:
-        sims = _unit(embedded - self._centre) @ self._trained_unit.T
+        sims = unit_rows(embedded - self._centre) @ self._trained_unit.T
         out = []
         for w, s in zip(words, sims):
             nearest = self._trained[int(s.argmax())]
@@ -292,11 +293,6 @@ class Model:
             "action_encoder.onnx", joints=padded, image=np.asarray(images, np.float32), lengths=lengths
         )[0]
         return z
-
-
-def _unit(x: np.ndarray) -> np.ndarray:
-    unit: np.ndarray = x / np.maximum(np.linalg.norm(x, axis=-1, keepdims=True), 1e-12)
-    return unit
 
 
 def _scene_key(key: str) -> tuple[str, str]:

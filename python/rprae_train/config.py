@@ -175,6 +175,10 @@ PRESETS: dict[str, Preset] = {
         ModelConfig(units=100, z_dim=100, retrofit_residual=True),
         TrainConfig(iterations=12_000, schedule="joint", retrofit_noise=0.5, retrofit_noise_on=("adverb",)),
     ),
+    # cpu with the autoencoders alone for the first 2,000 iterations (Algorithm 1's n_ini; the paper's code has
+    # 1): a retrofit layer trained against an action space not yet formed can bind every adjective to one
+    # point, a collapse one rPRAE run of ten had under cpu (docs/reproduction/warm).
+    "cpu-warm": Preset("cpu-warm", ModelConfig(units=100, z_dim=100), TrainConfig(iterations=12_000, n_ini=2_000)),
     # For tests: seconds, not minutes.
     "tiny": Preset(
         "tiny",
@@ -192,8 +196,8 @@ def preset(name: str, *, model: Model = "rprae", embed_dim: int | None = None, *
     if model not in ("rprae", "prae"):
         raise ValueError(f"model must be 'rprae' or 'prae', got {model!r}")
     p = PRESETS[name]
-    # PRAE has no retrofit layer to make residual, add noise to or schedule: it trains as under the preset
-    # without them, so that its runs of two presets that differ only there are one recipe
+    # PRAE has no retrofit layer to make residual, add noise to, warm up for or schedule: it trains as under
+    # the preset without them, so that its runs of two presets that differ only there are one recipe
     # (rprae_train.runs.same_recipe).
     m = replace(p.model, retrofit=model == "rprae", retrofit_residual=p.model.retrofit_residual and model == "rprae")
     if embed_dim is not None:
@@ -202,7 +206,11 @@ def preset(name: str, *, model: Model = "rprae", embed_dim: int | None = None, *
         p.train
         if m.retrofit
         else replace(
-            p.train, retrofit_noise=0.0, retrofit_noise_on=TrainConfig().retrofit_noise_on, schedule="alternate"
+            p.train,
+            retrofit_noise=0.0,
+            retrofit_noise_on=TrainConfig().retrofit_noise_on,
+            schedule="alternate",
+            n_ini=TrainConfig().n_ini,
         )
     )
     return Preset(p.name, m, replace(t, **train_overrides))

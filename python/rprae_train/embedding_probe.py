@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from rprae_rt._arrays import unit_rows
 from rprae_train.synonyms import N_SETS, WORDS, group_of, word_set
 
 C = 10.0  # the logistic regression's inverse regularisation; on MiniLM, C in 1..100 moves a count by at most 4 words
@@ -42,14 +43,14 @@ def score(vecs: Mapping[str, np.ndarray], trained: Sequence[str], probes: Mappin
     lacking = [w for w in trained if w not in vecs]
     if lacking:
         raise ValueError(f"no vector for the Table I words {', '.join(lacking)}: these embeddings cannot be probed")
-    train = _unit(np.stack([vecs[w] for w in trained]))
+    train = unit_rows(np.stack([vecs[w] for w in trained]).astype(np.float64))
     labels = [group_of(w) for w in trained]
     have = [w for w in probes if w in vecs]
     if not have:
         return Score(0, 0, len(probes), len(probes))
-    test = _unit(np.stack([vecs[w] for w in have]))
+    test = unit_rows(np.stack([vecs[w] for w in have]).astype(np.float64))
     centre = train.mean(axis=0)
-    sims = _unit(test - centre) @ _unit(train - centre).T
+    sims = unit_rows(test - centre) @ unit_rows(train - centre).T
     nearest = sum(labels[int(i)] == probes[w] for w, i in zip(have, sims.argmax(axis=1)))
     linear = sum(p == probes[w] for w, p in zip(have, _classifier(train, labels).predict(test)))
     return Score(int(nearest), int(linear), len(probes), len(probes) - len(have))
@@ -72,9 +73,3 @@ def _classifier(x: np.ndarray, labels: list[str]) -> Any:
     from sklearn.linear_model import LogisticRegression
 
     return LogisticRegression(C=C, max_iter=5000).fit(x, labels)
-
-
-def _unit(x: np.ndarray) -> np.ndarray:
-    x = np.asarray(x, dtype=np.float64)
-    unit: np.ndarray = x / np.maximum(np.linalg.norm(x, axis=1, keepdims=True), 1e-12)
-    return unit

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from rprae_rt._arrays import unit_rows
 from rprae_rt._files import atomic
 from rprae_rt.nao import Recording
 from rprae_train.plan import CHECKPOINT, RunSpec, Settings
@@ -132,12 +133,6 @@ def trajectories(settings: Settings, rprae: RunSpec, prae: RunSpec, sequences: l
     fig.suptitle(f"fold {rprae.fold}: solid generated, dashed recorded (session {train_seq.session})")
     fig.tight_layout(rect=(0, 0, 1, 0.97))  # the two-line titles clear the upper row's axis labels
     return _save(fig, path)
-
-
-def unit_rows(table: np.ndarray) -> np.ndarray:
-    """(N, E) -> the same rows scaled to length 1, so that products of rows are cosines."""
-    out: np.ndarray = table / np.linalg.norm(table, axis=1, keepdims=True)
-    return out
 
 
 def _cosine(table: np.ndarray) -> np.ndarray:

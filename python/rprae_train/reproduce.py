@@ -18,7 +18,7 @@ from pathlib import Path
 
 from rprae_rt._files import write_text
 from rprae_train import figures, report
-from rprae_train.plan import LOG, Backend, RunSpec, Settings, iterations
+from rprae_train.plan import EVALUATION, LOG, Backend, RunSpec, Settings, iterations
 from rprae_train.results import RunResult
 from rprae_train.runs import execute
 
@@ -47,7 +47,13 @@ def run_all(runs: list[RunSpec], settings: Settings, jobs: int, *, progress: boo
     done: dict[str, RunResult] = {}
 
     def reached() -> int:
-        return sum(min(iterations(settings.folder(s) / LOG), per_run) for s in runs)
+        # An evaluated run counts whole: its log may be elsewhere (a PRAE run reused from another plan's folder).
+        return sum(
+            per_run
+            if (settings.folder(s) / EVALUATION).is_file()
+            else min(iterations(settings.folder(s) / LOG), per_run)
+            for s in runs
+        )
 
     bar = tqdm(
         total=per_run * len(runs),
