@@ -32,11 +32,17 @@ def test_loss_weights_parse_from_the_command_line_form():
 
 
 def test_a_config_round_trips_and_an_older_one_reads_as_it_was_trained():
-    cfg = TrainConfig(loss_weights=LossWeights(stop=0.1), detach_stop=False)
+    cfg = TrainConfig(loss_weights=LossWeights(stop=0.1), detach_stop=False, unpaired="meaning")
     assert TrainConfig.from_dict(cfg.to_dict()) == cfg
     older = TrainConfig().to_dict()
-    del older["loss_weights"], older["detach_stop"], older["grad_clip"]
+    del older["loss_weights"], older["detach_stop"], older["grad_clip"], older["unpaired"]
     assert TrainConfig.from_dict(older) == TrainConfig(detach_stop=False, grad_clip=0.0)  # as it was trained then
+
+
+def test_unpaired_combinations_are_by_pattern_or_by_meaning():
+    assert TrainConfig().unpaired == "pattern"
+    with pytest.raises(ValueError, match="unpaired must be 'pattern' or 'meaning', got 'groups'"):
+        TrainConfig(unpaired="groups")  # type: ignore[arg-type]
 
 
 def test_the_retrofit_layer_learns_at_the_autoencoders_rate_unless_told():
@@ -83,12 +89,15 @@ def test_the_cli_sets_weights_the_stop_gradient_and_n_ini_of_a_run(tmp_path):
                 "shared",
                 "--n-ini",
                 "7",
+                "--unpaired",
+                "meaning",
             ]
         )
         == 0
     )
     stored = TrainConfig.from_dict(checkpoint.read(tmp_path / "a" / "checkpoint.pt")["train_config"])
     assert stored.loss_weights == LossWeights(stop=0.1) and not stored.detach_stop and stored.n_ini == 7
+    assert stored.unpaired == "meaning"
     assert cli.main([*args, "--out", str(tmp_path / "b"), "--loss-weights", "stop=-1"]) == 2
 
 

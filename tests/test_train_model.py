@@ -8,6 +8,7 @@ import torch
 from rprae_train import losses
 from rprae_train.config import LossWeights, ModelConfig
 from rprae_train.model import BOS_EOS_ID, RPRAE
+from rprae_train.synonyms import TOKENS
 
 CFG = ModelConfig(embed_dim=6, units=8, z_dim=5, retrofit_hidden=(7, 7), max_steps=12)
 
@@ -30,6 +31,10 @@ def batch(b: int = 4) -> losses.Batch:
         torch.randint(0, 40, (b, 3), generator=g),
         torch.tensor([0, 1, 0, 2])[:b],
     )
+
+
+def z_pair(m: RPRAE, b: losses.Batch) -> tuple[torch.Tensor, torch.Tensor]:
+    return m.action.encode(b.joints, b.image, b.lengths), m.encode_description(b.words, m.token_table())
 
 
 def test_shapes():
@@ -94,6 +99,28 @@ class TestBinding:
     def test_same_pattern_combinations_are_not_unpaired(self):
         z = torch.zeros(2, 2)
         assert losses.binding(z, z, torch.ones(2, 2, dtype=torch.bool), 1.0).item() == 0.0
+
+    def test_combinations_that_mean_the_same_are_unpaired_only_by_pattern(self):
+        """'slide red slowly' of one arrangement and 'glide reddish leisurely' of another: by pattern unpaired,
+        by meaning not; 'push red slowly' stays unpaired either way."""
+        ids = [TOKENS.index(w) for w in ("slide", "red", "slowly", "glide", "reddish", "leisurely", "push")]
+        words = torch.tensor([ids[0:3], ids[3:6], [ids[6], ids[1], ids[2]]])
+        b = losses.Batch(
+            torch.zeros(3, 4, 10), torch.full((3,), 4), torch.zeros(3, 10), words, torch.tensor([2, 11, 0])
+        )
+        by_pattern, by_meaning = losses.same_combinations(b), losses.same_combinations(b, "meaning")
+        assert by_pattern.tolist() == torch.eye(3, dtype=torch.bool).tolist()
+        assert by_meaning.tolist() == [[True, True, False], [True, True, False], [False, False, True]]
+
+    def test_the_meaning_option_reaches_the_loss_and_changes_it(self):
+        m, b = model(), batch()
+        b.words[1], b.pattern[1] = b.words[0], 5  # same words, another pattern
+        by_pattern = losses.compute(m, b)["binding"]
+        by_meaning = losses.compute(m, b, unpaired="meaning")["binding"]
+        assert by_meaning.item() != pytest.approx(by_pattern.item())
+        torch.testing.assert_close(
+            by_meaning, losses.binding(*z_pair(m, b), losses.same_combinations(b, "meaning"), m.cfg.margin)
+        )
 
     def test_gradcheck(self):
         za = torch.randn(4, 3, dtype=torch.double, requires_grad=True)

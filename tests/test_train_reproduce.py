@@ -271,3 +271,15 @@ def test_the_protocol_states_a_residual_retrofit_layer_and_the_joint_schedule_wh
     assert "residual" in recipe("cpu-residual") and "joint schedule" not in recipe("cpu-residual")
     assert "residual" in recipe("cpu-residual-noise") and "the joint schedule" in recipe("cpu-residual-noise")
     assert "alone for the first 2,000 iterations" in recipe("cpu-warm") and "residual" not in recipe("cpu-warm")
+
+
+def test_the_protocol_says_which_combinations_the_binding_loss_does_not_treat_as_unpaired():
+    from rprae_train import report
+
+    def said(preset: str) -> str:
+        return report._unpaired(
+            report.Context(plan.Settings(Path("data"), Path("out"), preset=preset), [], {}, {}, 1, 0.0, {})
+        )
+
+    assert said("cpu") == "combinations of the same action pattern"
+    assert "descriptions mean the same" in said("cpu-meaning")

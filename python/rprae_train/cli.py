@@ -135,6 +135,12 @@ def register_train(sub: Any) -> None:
         choices=["detached", "shared"],
         help="detached (default): the end-of-action loss trains only its head; shared: also the decoder and encoder",
     )
+    p.add_argument(
+        "--unpaired",
+        choices=["pattern", "meaning"],
+        help="Eq. 3's unpaired combinations: all but those of one action pattern (default the preset's), or also "
+        "all but those whose descriptions mean the same",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=_needs_training_tools(train_command))
 
@@ -156,6 +162,7 @@ def train_command(args: argparse.Namespace) -> int:
             "checkpoint_every",
             "retrofit_noise",
             "grad_clip",
+            "unpaired",
         )
         if getattr(args, k) is not None
     }

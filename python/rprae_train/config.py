@@ -17,6 +17,8 @@ Model = Literal["rprae", "prae"]
 # "alternate": the paper's Algorithm 1; "joint": retrofit and autoencoders on every
 # iteration (the ablation); PRAE has no retrofit layer and always updates the autoencoders.
 Schedule = Literal["alternate", "joint"]
+# Which combinations of a batch Eq. 3 does not treat as unpaired (rprae_train.losses.binding).
+Unpaired = Literal["pattern", "meaning"]
 
 
 @dataclass(frozen=True)
@@ -104,6 +106,12 @@ class TrainConfig:
     # The largest global gradient norm of the part an iteration updates (0: no clipping). Unclipped, the LSTMs'
     # occasional gradient spikes undid training after a few thousand iterations.
     grad_clip: float = 1.0
+    # Eq. 3's unpaired combinations exclude those of one action pattern ("pattern"), or also those whose
+    # descriptions mean the same, e.g. "slide red slowly" beside the same movement of the other arm in another
+    # arrangement ("meaning"): a description cannot tell them apart, and pushing its z away from one of them
+    # taught the action decoder to read the arm from z rather than from the image, which fails on new
+    # arrangements (docs/reproduction/README.md, "The arm from the image").
+    unpaired: Unpaired = "pattern"
     checkpoint_every: int = 500
     threads: int = 1  # torch threads; folds run as parallel processes instead
 
@@ -120,6 +128,8 @@ class TrainConfig:
             raise ValueError(f"retrofit_lr must be a finite number > 0 (or None: lr), got {self.retrofit_lr!r}")
         if not 0.0 <= self.grad_clip < float("inf"):
             raise ValueError(f"grad_clip must be a finite number >= 0 (0: off), got {self.grad_clip!r}")
+        if self.unpaired not in ("pattern", "meaning"):
+            raise ValueError(f"unpaired must be 'pattern' or 'meaning', got {self.unpaired!r}")
         if not 0.0 <= self.retrofit_noise < float("inf"):
             raise ValueError(f"retrofit_noise must be a finite number >= 0, got {self.retrofit_noise!r}")
         unknown = [p for p in self.retrofit_noise_on if p not in PARTS_OF_SPEECH]
@@ -139,9 +149,11 @@ class TrainConfig:
             d["retrofit_noise_on"] = tuple(d["retrofit_noise_on"])
         if "loss_weights" in d:
             d["loss_weights"] = LossWeights(**d["loss_weights"])
-        # A config written before these fields existed was trained with the stop loss shared and without clipping.
+        # A config written before these fields existed was trained with the stop loss shared, without clipping
+        # and with the unpaired combinations by pattern.
         d.setdefault("detach_stop", False)
         d.setdefault("grad_clip", 0.0)
+        d.setdefault("unpaired", "pattern")
         return cls(**d)
 
 
@@ -179,6 +191,10 @@ PRESETS: dict[str, Preset] = {
     # 1): a retrofit layer trained against an action space not yet formed can bind every adjective to one
     # point, a collapse one rPRAE run of ten had under cpu (docs/reproduction/warm).
     "cpu-warm": Preset("cpu-warm", ModelConfig(units=100, z_dim=100), TrainConfig(iterations=12_000, n_ini=2_000)),
+    # cpu with Eq. 3's unpaired combinations by meaning (TrainConfig.unpaired), for rPRAE and PRAE alike.
+    "cpu-meaning": Preset(
+        "cpu-meaning", ModelConfig(units=100, z_dim=100), TrainConfig(iterations=12_000, unpaired="meaning")
+    ),
     # For tests: seconds, not minutes.
     "tiny": Preset(
         "tiny",

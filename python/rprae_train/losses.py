@@ -8,8 +8,12 @@ import torch
 import torch.nn.functional as F
 from torch.profiler import record_function
 
-from rprae_train.config import LossWeights
+from rprae_train.config import LossWeights, Unpaired
 from rprae_train.model import BOS_EOS_ID, RPRAE
+from rprae_train.synonyms import GROUPS, TOKENS, WORDS, group_of
+
+# token id -> its synonym group's index (BOS/EOS: -1)
+_GROUP_ID = torch.tensor([list(GROUPS).index(group_of(w)) for w in WORDS] + [-1] * (len(TOKENS) - len(WORDS)))
 
 
 @dataclass
@@ -27,7 +31,7 @@ def binding(z_act: torch.Tensor, z_dsc: torch.Tensor, same: torch.Tensor, margin
     """Eq. 3, averaged: each pair closer than every unpaired combination by `margin`, plus the pairs' distance.
 
     z_act, z_dsc (B, Z); `same` (B, B) marks combinations that are not unpaired
-    (the same action pattern and description groups; the diagonal).
+    (`same_combinations`; the diagonal among them).
     """
     dist = torch.cdist(z_act, z_dsc)  # (B, B): action i against description j
     paired = dist.diagonal()
@@ -38,6 +42,16 @@ def binding(z_act: torch.Tensor, z_dsc: torch.Tensor, same: torch.Tensor, margin
     return by_description + by_action + paired.mean()
 
 
+def same_combinations(batch: Batch, unpaired: Unpaired = "pattern") -> torch.Tensor:
+    """(B, B) bool: the combinations of action i and description j that Eq. 3 does not treat as unpaired:
+    those of one action pattern, and with "meaning" also those whose descriptions have the same groups."""
+    same = batch.pattern[:, None] == batch.pattern[None, :]
+    if unpaired == "meaning":
+        groups = _GROUP_ID.to(batch.words.device)[batch.words]
+        same = same | (groups[:, None, :] == groups[None, :, :]).all(dim=-1)
+    return same
+
+
 def compute(
     model: RPRAE,
     batch: Batch,
@@ -46,6 +60,7 @@ def compute(
     noise: torch.Tensor | None = None,
     weights: LossWeights = LossWeights(),
     detach_stop: bool = True,
+    unpaired: Unpaired = "pattern",
 ) -> dict[str, torch.Tensor]:
     """The losses of one batch, unweighted; 'total' is their sum by `weights`. Profiler labels name the parts.
 
@@ -53,7 +68,7 @@ def compute(
         the action branch is not decoded and z_act is a constant: neither the
         joint nor the stop loss reaches the retrofit layer, so its gradient is the
         same, and an iteration costs about half. `noise` goes to `RPRAE.token_table`;
-    `detach_stop` to `ActionRAE.decode`.
+    `detach_stop` to `ActionRAE.decode`, `unpaired` to `same_combinations`.
     """
     with record_function("description forward"):
         table = model.token_table(noise)
@@ -75,7 +90,6 @@ def compute(
             )
 
     with record_function("binding forward"):
-        same = batch.pattern[:, None] == batch.pattern[None, :]
-        out["binding"] = binding(z_act, z_dsc, same, model.cfg.margin)
+        out["binding"] = binding(z_act, z_dsc, same_combinations(batch, unpaired), model.cfg.margin)
     out["total"] = sum((getattr(weights, k) * v for k, v in out.items()), torch.zeros(()))
     return out

@@ -299,14 +299,24 @@ def _protocol(ctx: Context) -> str:
             "recording, speed by length), with its DTW to the recording and the still arm.",
             "- Departures from the paper: the decoders are unidirectional LSTMs (a biLSTM "
             "cannot generate step by step); the action decoder has an end-of-action output "
-            "trained on the sequence mask; the binding loss is averaged over the batch, and "
-            "pairs that share the action pattern and the description's groups are not treated "
-            "as unpaired; the embeddings are GloVe 6B 50d or word vectors of a sentence encoder, "
+            f"trained on the sequence mask; the binding loss is averaged over the batch, and {_unpaired(ctx)} "
+            "are not treated as unpaired; the embeddings are GloVe 6B 50d or word vectors of a sentence encoder, "
             "not the paper's word2vec 300d (GoogleNews), which cannot be obtained here;"
             f"{_stop_and_clip(ctx)} the `{ctx.settings.preset}` preset{size};{_recipe(ctx)}{_noise(ctx)} "
             f"{_over(ctx)}.",
         ]
     )
+
+
+def _unpaired(ctx: Context) -> str:
+    from rprae_train import config
+
+    if config.PRESETS[ctx.settings.preset].train.unpaired == "meaning":
+        return (
+            "combinations whose descriptions mean the same (the same groups, of any action pattern: "
+            "`TrainConfig.unpaired`)"
+        )
+    return "combinations of the same action pattern"
 
 
 def _stop_and_clip(ctx: Context) -> str:

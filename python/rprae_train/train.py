@@ -159,6 +159,7 @@ class Trainer:
             noise=self.noise_sample(),
             weights=self.cfg.loss_weights,
             detach_stop=self.cfg.detach_stop,
+            unpaired=self.cfg.unpaired,
         )
         self.opt_ae.zero_grad(set_to_none=True)
         if self.opt_rf is not None:
