@@ -110,7 +110,7 @@ class TrainConfig:
     # descriptions mean the same, e.g. "slide red slowly" beside the same movement of the other arm in another
     # arrangement ("meaning"): a description cannot tell them apart, and pushing its z away from one of them
     # taught the action decoder to read the arm from z rather than from the image, which fails on new
-    # arrangements (docs/reproduction/README.md, "The arm from the image").
+    # arrangements (docs/reproduction/README.md, "Unpaired by meaning").
     unpaired: Unpaired = "pattern"
     checkpoint_every: int = 500
     threads: int = 1  # torch threads; folds run as parallel processes instead
@@ -188,8 +188,8 @@ PRESETS: dict[str, Preset] = {
         TrainConfig(iterations=12_000, schedule="joint", retrofit_noise=0.5, retrofit_noise_on=("adverb",)),
     ),
     # cpu with the autoencoders alone for the first 2,000 iterations (Algorithm 1's n_ini; the paper's code has
-    # 1): a retrofit layer trained against an action space not yet formed can bind every adjective to one
-    # point, a collapse one rPRAE run of ten had under cpu (docs/reproduction/warm).
+    # 1), tried on the one rPRAE run of ten whose colours collapsed under cpu: on that fold it removed the
+    # collapse of one seed and made the other worse (docs/reproduction/warm/fold3.md). An experiment.
     "cpu-warm": Preset("cpu-warm", ModelConfig(units=100, z_dim=100), TrainConfig(iterations=12_000, n_ini=2_000)),
     # cpu with Eq. 3's unpaired combinations by meaning (TrainConfig.unpaired), for rPRAE and PRAE alike.
     "cpu-meaning": Preset(
