@@ -109,8 +109,8 @@ class TrainConfig:
     # Eq. 3's unpaired combinations exclude those of one action pattern ("pattern"), or also those whose
     # descriptions mean the same, e.g. "slide red slowly" beside the same movement of the other arm in another
     # arrangement ("meaning"): a description cannot tell them apart, and pushing its z away from one of them
-    # taught the action decoder to read the arm from z rather than from the image, which fails on new
-    # arrangements (docs/reproduction/README.md, "Unpaired by meaning").
+    # pushes synonyms apart and each action's z towards its arrangement (docs/reproduction/README.md,
+    # "Unpaired by meaning").
     unpaired: Unpaired = "pattern"
     checkpoint_every: int = 500
     threads: int = 1  # torch threads; folds run as parallel processes instead
