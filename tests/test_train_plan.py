@@ -44,6 +44,17 @@ def test_iterations_reads_the_last_whole_line_of_a_log(tmp_path):
     assert plan.iterations(log) == 199
 
 
+def test_progress_counts_an_evaluated_run_whole_and_the_others_by_their_logs(tmp_path):
+    settings = plan.Settings(tmp_path, tmp_path / "out")
+    evaluated, training, unstarted = (RunSpec("prae", "alternate", "a", k, 0) for k in (1, 2, 3))
+    settings.folder(evaluated).mkdir(parents=True)
+    (settings.folder(evaluated) / plan.EVALUATION).write_text("{}")  # no log: reused from another folder
+    settings.folder(training).mkdir(parents=True)
+    (settings.folder(training) / plan.LOG).write_text(json.dumps({"iteration": 30, "seconds": 0.1}) + "\n")
+    assert plan.reached(settings, [evaluated, training, unstarted], per_run=100) == 100 + 30 + 0
+    assert plan.reached(settings, [training], per_run=20) == 20  # at most a run's iterations
+
+
 def test_each_report_of_a_folder_has_its_own_figures(tmp_path):
     assert plan.Settings(tmp_path, tmp_path / "out").figures == tmp_path / "out" / "figures"
     assert plan.Settings(tmp_path, tmp_path / "out", report="seeds.md").figures == tmp_path / "out" / "figures-seeds"

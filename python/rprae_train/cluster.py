@@ -29,7 +29,7 @@ from pathlib import Path
 
 from rprae_rt._files import write_bytes, write_text
 from rprae_rt.nao import Recording
-from rprae_train.plan import EVALUATION, LOG, RunSpec, Settings, iterations
+from rprae_train.plan import EVALUATION, LOG, RunSpec, Settings, reached
 from rprae_train.results import RunResult
 from rprae_train.runs import execute
 
@@ -116,10 +116,6 @@ def run_all(
         retry_exceptions=False,
     )
 
-    def reached() -> int:
-        logs = (settings.folder(s) / LOG for s in runs if s.name not in done)
-        return preset.iterations * len(done) + sum(min(iterations(log), preset.iterations) for log in logs)
-
     bar = tqdm(total=preset.iterations * len(runs), desc="reproduce (ray)", unit="it", disable=not progress)
     try:
         with _announced(settings.out) as driver:
@@ -135,7 +131,7 @@ def run_all(
                         raise RuntimeError(f"run {spec.name} failed on the cluster: {_cause(e)}") from e
                     land(files, settings.folder(spec))
                     done[spec.name] = result
-                bar.update(reached() - bar.n)
+                bar.update(reached(settings, runs, preset.iterations) - bar.n)
                 bar.set_postfix_str(f"{len(done)}/{len(runs)} runs done")
     finally:
         bar.close()

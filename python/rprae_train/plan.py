@@ -125,6 +125,15 @@ def iterations(log: Path) -> int:
     return 0
 
 
+def reached(settings: Settings, runs: Sequence[RunSpec], per_run: int) -> int:
+    """The iterations `runs` have reached, for a progress bar: an evaluated run counts whole (its log may be in
+    another plan's folder, as for a PRAE run reused), the others as far as their logs go, at most `per_run`."""
+    return sum(
+        per_run if (settings.folder(s) / EVALUATION).is_file() else min(iterations(settings.folder(s) / LOG), per_run)
+        for s in runs
+    )
+
+
 def train_seconds(log: Path) -> float:
     """The training time a log.jsonl records, summed over its iterations."""
     with open(log) as f:

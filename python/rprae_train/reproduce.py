@@ -18,7 +18,7 @@ from pathlib import Path
 
 from rprae_rt._files import write_text
 from rprae_train import figures, report
-from rprae_train.plan import EVALUATION, LOG, Backend, RunSpec, Settings, iterations
+from rprae_train.plan import Backend, RunSpec, Settings, reached
 from rprae_train.results import RunResult
 from rprae_train.runs import execute
 
@@ -46,18 +46,9 @@ def run_all(runs: list[RunSpec], settings: Settings, jobs: int, *, progress: boo
     per_run = config.PRESETS[settings.preset].train.iterations
     done: dict[str, RunResult] = {}
 
-    def reached() -> int:
-        # An evaluated run counts whole: its log may be elsewhere (a PRAE run reused from another plan's folder).
-        return sum(
-            per_run
-            if (settings.folder(s) / EVALUATION).is_file()
-            else min(iterations(settings.folder(s) / LOG), per_run)
-            for s in runs
-        )
-
     bar = tqdm(
         total=per_run * len(runs),
-        initial=reached(),
+        initial=reached(settings, runs, per_run),
         desc="reproduce",
         unit="it",
         disable=not progress,
@@ -79,7 +70,7 @@ def run_all(runs: list[RunSpec], settings: Settings, jobs: int, *, progress: boo
                     except Exception as e:
                         raise RuntimeError(f"run {spec.name} failed ({settings.folder(spec)}): {e}") from e
                 running = [futures[f].fold for f in pending]
-                bar.update(reached() - bar.n)
+                bar.update(reached(settings, runs, per_run) - bar.n)
                 bar.set_postfix_str(
                     f"{len(done)}/{len(runs)} runs done" + (f", folds {sorted(set(running))} left" if running else "")
                 )
