@@ -20,7 +20,7 @@ def test_every_preset_trains_the_stop_head_detached_with_unit_weights_and_clippe
 def test_loss_weights_parse_from_the_command_line_form():
     assert LossWeights.parse("stop=0.1") == LossWeights(stop=0.1)
     assert LossWeights.parse(" action=2, binding=0 ") == LossWeights(action=2.0, binding=0.0)
-    with pytest.raises(ValueError, match="TERM among description, action, stop, binding, got 'joints=2'"):
+    with pytest.raises(ValueError, match="TERM among description, action, stop, binding, crossed, got 'joints=2'"):
         LossWeights.parse("joints=2")
     with pytest.raises(ValueError, match="got 'stop'"):
         LossWeights.parse("stop")
@@ -37,6 +37,9 @@ def test_a_config_round_trips_and_an_older_one_reads_as_it_was_trained():
     older = TrainConfig().to_dict()
     del older["loss_weights"], older["detach_stop"], older["grad_clip"], older["unpaired"]
     assert TrainConfig.from_dict(older) == TrainConfig(detach_stop=False, grad_clip=0.0)  # as it was trained then
+    no_crossed = TrainConfig().to_dict()
+    del no_crossed["loss_weights"]["crossed"]
+    assert TrainConfig.from_dict(no_crossed) == TrainConfig()  # the term did not exist: weight 0
 
 
 def test_unpaired_combinations_are_by_pattern_or_by_meaning():

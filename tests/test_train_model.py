@@ -189,3 +189,34 @@ def test_detaching_the_stop_head_leaves_generation_unchanged():
         m.action.decode(z, b.joints[:, 0], b.image, 9, True), m.action.decode(z, b.joints[:, 0], b.image, 9, False)
     ):
         torch.testing.assert_close(a, c, rtol=0, atol=0)
+
+
+class TestCrossed:
+    """The optional term that decodes the action from the description's z (weight 0 by default, as in the paper)."""
+
+    def test_off_by_default_and_not_computed(self):
+        assert LossWeights().crossed == 0.0
+        assert "crossed" not in losses.compute(model(), batch())
+
+    def test_is_the_joint_error_of_the_action_decoded_from_the_description(self):
+        m, b = model(), batch()
+        out = losses.compute(m, b, weights=LossWeights(crossed=0.5))
+        z_dsc = m.encode_description(b.words, m.token_table())
+        joints, _ = m.action.decode(z_dsc, b.joints[:, 0], b.image, 9, True)
+        t = torch.arange(9)[None, :]
+        rows = (t >= 1) & (t < b.lengths[:, None])
+        torch.testing.assert_close(out["crossed"], ((joints - b.joints) ** 2)[rows].mean())
+        plain = losses.compute(model(), batch())
+        torch.testing.assert_close(out["total"], plain["total"] + 0.5 * out["crossed"])
+
+    def test_trains_the_description_encoder_and_the_action_decoder(self):
+        m, b = model(), batch()
+        w = LossWeights(description=0, action=0, stop=0, binding=0, crossed=1)
+        losses.compute(m, b, weights=w)["total"].backward()
+        moved = {n for n, p in m.named_parameters() if p.grad is not None and p.grad.abs().sum() > 0}
+        assert any(n.startswith("action.decoder") for n in moved)
+        assert any(n.startswith("description.encoder") for n in moved)
+        assert not any(n.startswith("action.encoder") for n in moved)
+
+    def test_a_weight_on_the_command_line(self):
+        assert LossWeights.parse("crossed=1") == LossWeights(crossed=1.0)

@@ -222,6 +222,44 @@ def test_a_worker_ends_when_the_reproduction_that_started_it_is_killed(tmp_path)
         time.sleep(0.1)
 
 
+def test_ctrl_c_of_the_reproduction_alone_ends_its_workers_at_once():
+    """kill -INT of the driver (not of its process group): leaving the pool must not wait for the runs to end."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    driver = subprocess.Popen(
+        [
+            sys.executable,
+            "-c",
+            "import os, time\n"
+            "from rprae_train.reproduce import worker_pool\n"
+            "if __name__ == '__main__':\n"
+            "    with worker_pool(1) as pool:\n"
+            "        print(pool.submit(os.getpid).result(), flush=True)\n"
+            "        pool.submit(time.sleep, 600).result()\n",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        worker = int(driver.stdout.readline())
+        time.sleep(0.5)  # the worker is in time.sleep(600)
+        driver.send_signal(signal.SIGINT)
+        _, err = driver.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        raise AssertionError("the driver waited for its worker's run") from None
+    finally:
+        driver.kill()
+    assert "KeyboardInterrupt" in err
+    deadline = time.monotonic() + 30
+    while Path(f"/proc/{worker}").exists() and "zombie" not in Path(f"/proc/{worker}/status").read_text():
+        assert time.monotonic() < deadline, "the worker outlived its reproduction by 30 s"
+        time.sleep(0.1)
+
+
 def test_bad_arguments_are_named(nao_data, tmp_path, capsys):
     base = ["reproduce", "--data", str(nao_data), "--out", str(tmp_path)]
     assert cli.main([*base, "--folds", "0,6"]) == 2

@@ -123,7 +123,8 @@ def register_train(sub: Any) -> None:
     p.add_argument(
         "--loss-weights",
         metavar="TERM=W,...",
-        help="weights of the loss terms description, action, stop, binding (default 1 each), e.g. stop=0.1",
+        help="weights of the loss terms description, action, stop, binding (default 1 each) and crossed (the action"
+        " decoded from the description, default 0), e.g. stop=0.1",
     )
     p.add_argument(
         "--grad-clip",

@@ -51,12 +51,14 @@ class ModelConfig:
 
 @dataclass(frozen=True)
 class LossWeights:
-    """The weight of each term of the training objective (rprae_train.losses); the paper weighs all four 1."""
+    """The weight of each term of the training objective (rprae_train.losses); the paper weighs its four 1
+    and has no `crossed` term."""
 
     description: float = 1.0  # cross-entropy of the description decoder
     action: float = 1.0  # mean squared error of the generated joints
     stop: float = 1.0  # end-of-action binary cross-entropy
     binding: float = 1.0  # Eq. 3
+    crossed: float = 0.0  # joint MSE of the action decoded from the description's z (not in the paper)
 
     def __post_init__(self) -> None:
         for name, value in asdict(self).items():

@@ -1,4 +1,5 @@
-"""The training objective: description cross-entropy, joint MSE, end-of-action BCE, and the binding loss (Eq. 3)."""
+"""The training objective: description cross-entropy, joint MSE, end-of-action BCE, and the binding loss (Eq. 3);
+optionally the joint MSE of actions decoded from descriptions (`crossed`)."""
 
 from __future__ import annotations
 
@@ -68,7 +69,8 @@ def compute(
         the action branch is not decoded and z_act is a constant: neither the
         joint nor the stop loss reaches the retrofit layer, so its gradient is the
         same, and an iteration costs about half. `noise` goes to `RPRAE.token_table`;
-    `detach_stop` to `ActionRAE.decode`, `unpaired` to `same_combinations`.
+    `detach_stop` to `ActionRAE.decode`, `unpaired` to `same_combinations`. The `crossed` term is computed only
+    where its weight is not 0.
     """
     with record_function("description forward"):
         table = model.token_table(noise)
@@ -88,6 +90,9 @@ def compute(
             out["stop"] = F.binary_cross_entropy_with_logits(
                 stop_logits[:, 1:], (t[:, 1:] >= batch.lengths[:, None] - 1).float()
             )
+            if weights.crossed:  # the decoder must then read the arm from the image: a description cannot tell it
+                crossed, _ = model.action.decode(z_dsc, batch.joints[:, 0], batch.image, steps, detach_stop)
+                out["crossed"] = ((crossed - batch.joints) ** 2)[rows].mean()
 
     with record_function("binding forward"):
         out["binding"] = binding(z_act, z_dsc, same_combinations(batch, unpaired), model.cfg.margin)

@@ -9,10 +9,12 @@ threads.
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import os
 import threading
 import time
+from collections.abc import Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from pathlib import Path
 
@@ -37,6 +39,24 @@ def exit_with_parent() -> None:
     threading.Thread(target=watch, daemon=True).start()
 
 
+@contextlib.contextmanager
+def worker_pool(jobs: int) -> Iterator[ProcessPoolExecutor]:
+    """`jobs` spawned worker processes (spawn, not fork: torch's thread pools do not survive a fork). Leaving by an
+    exception (Ctrl-C, kill -INT of this process alone) ends the workers at once: a plain shutdown would wait for
+    their runs to finish, which resume from their checkpoints next time anyway."""
+    pool = ProcessPoolExecutor(
+        max_workers=jobs, mp_context=multiprocessing.get_context("spawn"), initializer=exit_with_parent
+    )
+    try:
+        yield pool
+    except BaseException:
+        for worker in multiprocessing.active_children():  # this process starts no other children than the pool's
+            worker.terminate()
+        pool.shutdown(cancel_futures=True)
+        raise
+    pool.shutdown()
+
+
 def run_all(runs: list[RunSpec], settings: Settings, jobs: int, *, progress: bool = True) -> dict[str, RunResult]:
     """Every run, `jobs` processes at a time, with one progress bar over all their iterations."""
     from tqdm import tqdm
@@ -54,31 +74,23 @@ def run_all(runs: list[RunSpec], settings: Settings, jobs: int, *, progress: boo
         disable=not progress,
         dynamic_ncols=True,
     )
-    # spawn, not fork: torch's thread pools do not survive a fork.
-    with ProcessPoolExecutor(
-        max_workers=jobs, mp_context=multiprocessing.get_context("spawn"), initializer=exit_with_parent
-    ) as pool:
+    with worker_pool(jobs) as pool:
         futures: dict[Future[RunResult], RunSpec] = {pool.submit(execute, spec, settings): spec for spec in runs}
         pending = set(futures)
-        try:
-            while pending:
-                finished, pending = wait(pending, timeout=2.0, return_when=FIRST_COMPLETED)
-                for f in finished:
-                    spec = futures[f]
-                    try:
-                        done[spec.name] = f.result()
-                    except Exception as e:
-                        raise RuntimeError(f"run {spec.name} failed ({settings.folder(spec)}): {e}") from e
-                running = [futures[f].fold for f in pending]
-                bar.update(reached(settings, runs, per_run) - bar.n)
-                bar.set_postfix_str(
-                    f"{len(done)}/{len(runs)} runs done" + (f", folds {sorted(set(running))} left" if running else "")
-                )
-                bar.refresh()
-        except BaseException:
-            for f in pending:
-                f.cancel()
-            raise
+        while pending:
+            finished, pending = wait(pending, timeout=2.0, return_when=FIRST_COMPLETED)
+            for f in finished:
+                spec = futures[f]
+                try:
+                    done[spec.name] = f.result()
+                except Exception as e:
+                    raise RuntimeError(f"run {spec.name} failed ({settings.folder(spec)}): {e}") from e
+            running = [futures[f].fold for f in pending]
+            bar.update(reached(settings, runs, per_run) - bar.n)
+            bar.set_postfix_str(
+                f"{len(done)}/{len(runs)} runs done" + (f", folds {sorted(set(running))} left" if running else "")
+            )
+            bar.refresh()
     bar.close()
     return done
 
