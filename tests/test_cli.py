@@ -129,6 +129,17 @@ def test_errors_from_onnxruntime_are_one_line(tiny_bundle, tmp_path):
     )
 
 
+def test_ctrl_c_is_one_line_and_the_shells_exit_status(monkeypatch, capsys):
+    from rprae_rt import cli
+
+    def interrupted(args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli, "_dtw", interrupted)
+    assert cli.main(["dtw"]) == 130
+    assert capsys.readouterr().err == "rprae: interrupted\n"
+
+
 @pytest.mark.parametrize(
     "args",
     [

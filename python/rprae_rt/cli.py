@@ -281,6 +281,9 @@ def main(argv: list[str] | None = None) -> int:
     except (OSError, ValueError, TypeError, KeyError) as e:
         print(f"rprae: error: {e}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:  # long commands write atomically and resume: no traceback to read
+        print("rprae: interrupted", file=sys.stderr)
+        return 130
     except Exception as e:  # onnxruntime's, a bug's: still one line; RPRAE_DEBUG=1 shows the traceback
         if os.environ.get("RPRAE_DEBUG"):
             raise

@@ -1,0 +1,109 @@
+"""Train a fresh action decoder alone on a trained model's description z and the initial image: which arm on test?
+
+    python docs/reproduction/experiments/decoder_probe.py --data ../shared/datasets/prae_nao CHECKPOINT \
+        [--units 100] [--iterations 3000] [--z-every-step] [--seed 0]
+
+The checkpoint's description encoder stays frozen. The new decoder has the model's form (z -> initial state,
+each step fed its previous joints and the image; `--z-every-step` also feeds z) and learns only the joints
+of the 54 training patterns from the z of a random seen description of each; then it acts the first seen
+description of every recording, and the arm that moves more is compared with the recording's. Against the
+model's own decoder (trained on the action encoder's z, `scene_probe.py`): does learning from descriptions
+alone compose the arm?
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+import torch
+import torch.nn as nn
+
+from rprae_rt import _arrays, nao
+from rprae_train import checkpoint
+from rprae_train.agent import _INDEX
+from rprae_train.folds import Fold
+from rprae_train.metrics import ARM_COLUMNS
+
+
+class Decoder(nn.Module):
+    def __init__(self, z_dim: int, units: int, z_every_step: bool) -> None:
+        super().__init__()
+        self.z_every_step = z_every_step
+        self.init = nn.Linear(z_dim, 2 * units)
+        self.cell = nn.LSTMCell(20 + (z_dim if z_every_step else 0), units)
+        self.out = nn.Linear(units, 10)
+
+    def forward(self, z: torch.Tensor, start: torch.Tensor, image: torch.Tensor, steps: int) -> torch.Tensor:
+        h, c = self.init(z).chunk(2, dim=1)
+        prev, rows = start, [start]
+        for _ in range(1, steps):
+            x = torch.cat([prev, image, z] if self.z_every_step else [prev, image], dim=1)
+            h, c = self.cell(x, (h, c))
+            prev = torch.tanh(self.out(h))
+            rows.append(prev)
+        return torch.stack(rows, dim=1)
+
+
+def arm_right(decoder: Decoder, z: torch.Tensor, recordings: list[nao.Recording]) -> float:
+    with torch.no_grad():
+        starts = torch.from_numpy(np.stack([r.joints[0] for r in recordings]))
+        images = torch.from_numpy(np.stack([r.image for r in recordings]))
+        acted = decoder(z, starts, images, 39).numpy()
+    moved = [max(ARM_COLUMNS, key=lambda a: np.abs(x[:, ARM_COLUMNS[a]] - x[0, ARM_COLUMNS[a]]).max()) for x in acted]
+    return float(np.mean([m == r.arm for m, r in zip(moved, recordings)]))
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--data", help="the NAO dataset (PRAE layout); default $RPRAE_DATA")
+    ap.add_argument("checkpoint")
+    ap.add_argument("--units", type=int, default=100)
+    ap.add_argument("--iterations", type=int, default=3000)
+    ap.add_argument("--z-every-step", action="store_true")
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args()
+    torch.manual_seed(args.seed)
+    rng = np.random.default_rng(args.seed)
+    model, meta = checkpoint.load_model(args.checkpoint)
+    fold = Fold(meta.fold)
+    recordings = nao.load(args.data)
+    train = [r for r in recordings if r.split == "train"]
+    test = [r for r in recordings if r.split == "test"]
+    seen = [list(fold.descriptions(r, seen=True)) for r in train]
+
+    def z_of(descriptions: list[tuple[str, ...]]) -> torch.Tensor:
+        with torch.no_grad():
+            return model.encode_description(torch.tensor([[_INDEX[w] for w in d] for d in descriptions]))
+
+    decoder = Decoder(model.cfg.z_dim, args.units, args.z_every_step)
+    opt = torch.optim.Adam(decoder.parameters(), 1e-3)
+    padded, lengths = (torch.from_numpy(a) for a in _arrays.pad([r.joints for r in train]))
+    images = torch.from_numpy(np.stack([r.image for r in train]))
+    t = torch.arange(padded.shape[1])[None, :]
+    start = time.perf_counter()
+    for _ in range(args.iterations):
+        idx = rng.integers(0, len(train), 120)
+        z = z_of([seen[i][rng.integers(len(seen[i]))] for i in idx])
+        acted = decoder(z, padded[idx, 0], images[idx], padded.shape[1])
+        rows = (t >= 1) & (t < lengths[idx][:, None])
+        loss = ((acted - padded[idx]) ** 2)[rows].mean()
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+    first = [next(fold.descriptions(r, seen=True)) for r in recordings]
+    z_all = z_of(first)
+    is_train = [r.split == "train" for r in recordings]
+    z_train = z_all[torch.tensor(is_train)]
+    z_test = z_all[~torch.tensor(is_train)]
+    right = {"train": 100 * arm_right(decoder, z_train, train), "test": 100 * arm_right(decoder, z_test, test)}
+    print(
+        f"{args.checkpoint}: units {args.units}, z every step {args.z_every_step}, {args.iterations} iterations "
+        f"({time.perf_counter() - start:.0f} s), joint MSE {loss.item():.4f}: arm right on training patterns "
+        f"{right['train']:.1f}%, on test patterns {right['test']:.1f}%"
+    )
+
+
+if __name__ == "__main__":
+    main()
