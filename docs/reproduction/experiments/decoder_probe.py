@@ -65,6 +65,7 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args()
     torch.manual_seed(args.seed)
+    torch.set_num_threads(1)  # a small model: one thread is as fast, and leaves the other core to a training
     rng = np.random.default_rng(args.seed)
     model, meta = checkpoint.load_model(args.checkpoint)
     fold = Fold(meta.fold)
