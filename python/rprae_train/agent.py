@@ -44,9 +44,14 @@ class ModelAgent:
         return z
 
     @torch.no_grad()
+    def encode_descriptions(self, words: list[Description]) -> torch.Tensor:
+        """Descriptions (3 words each) -> z_dsc (B, Z)."""
+        z: torch.Tensor = self.model.encode_description(torch.tensor([[_INDEX[w] for w in d] for d in words]))
+        return z
+
+    @torch.no_grad()
     def act(self, words: list[Description], images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
-        ids = torch.tensor([[_INDEX[w] for w in d] for d in words])
-        z = self.model.encode_description(ids)
+        z = self.encode_descriptions(words)
         joints, lengths = self.model.act(
             z, torch.from_numpy(np.asarray(starts, np.float32)), torch.from_numpy(np.asarray(images, np.float32))
         )

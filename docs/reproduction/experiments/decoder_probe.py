@@ -19,12 +19,12 @@ import time
 import numpy as np
 import torch
 import torch.nn as nn
+from scene_probe import moving_arm  # this folder's
 
 from rprae_rt import _arrays, nao
 from rprae_train import checkpoint
-from rprae_train.agent import _INDEX
+from rprae_train.agent import ModelAgent
 from rprae_train.folds import Fold
-from rprae_train.metrics import ARM_COLUMNS
 
 
 class Decoder(nn.Module):
@@ -46,13 +46,14 @@ class Decoder(nn.Module):
         return torch.stack(rows, dim=1)
 
 
-def arm_right(decoder: Decoder, z: torch.Tensor, recordings: list[nao.Recording]) -> float:
+def arm_right(decoder: Decoder, agent: ModelAgent, fold: Fold, recordings: list[nao.Recording]) -> float:
+    """The share of `recordings` whose first seen description the decoder acts with their arm."""
+    z = agent.encode_descriptions([next(fold.descriptions(r, seen=True)) for r in recordings])
     with torch.no_grad():
         starts = torch.from_numpy(np.stack([r.joints[0] for r in recordings]))
         images = torch.from_numpy(np.stack([r.image for r in recordings]))
         acted = decoder(z, starts, images, 39).numpy()
-    moved = [max(ARM_COLUMNS, key=lambda a: np.abs(x[:, ARM_COLUMNS[a]] - x[0, ARM_COLUMNS[a]]).max()) for x in acted]
-    return float(np.mean([m == r.arm for m, r in zip(moved, recordings)]))
+    return float(np.mean([moving_arm(x) == r.arm for x, r in zip(acted, recordings)]))
 
 
 def main() -> None:
@@ -68,15 +69,11 @@ def main() -> None:
     torch.set_num_threads(1)  # a small model: one thread is as fast, and leaves the other core to a training
     rng = np.random.default_rng(args.seed)
     model, meta = checkpoint.load_model(args.checkpoint)
-    fold = Fold(meta.fold)
+    agent, fold = ModelAgent(model), Fold(meta.fold)
     recordings = nao.load(args.data)
     train = [r for r in recordings if r.split == "train"]
     test = [r for r in recordings if r.split == "test"]
     seen = [list(fold.descriptions(r, seen=True)) for r in train]
-
-    def z_of(descriptions: list[tuple[str, ...]]) -> torch.Tensor:
-        with torch.no_grad():
-            return model.encode_description(torch.tensor([[_INDEX[w] for w in d] for d in descriptions]))
 
     decoder = Decoder(model.cfg.z_dim, args.units, args.z_every_step)
     opt = torch.optim.Adam(decoder.parameters(), 1e-3)
@@ -86,19 +83,14 @@ def main() -> None:
     start = time.perf_counter()
     for _ in range(args.iterations):
         idx = rng.integers(0, len(train), 120)
-        z = z_of([seen[i][rng.integers(len(seen[i]))] for i in idx])
+        z = agent.encode_descriptions([seen[i][rng.integers(len(seen[i]))] for i in idx])
         acted = decoder(z, padded[idx, 0], images[idx], padded.shape[1])
         rows = (t >= 1) & (t < lengths[idx][:, None])
         loss = ((acted - padded[idx]) ** 2)[rows].mean()
         opt.zero_grad()
         loss.backward()
         opt.step()
-    first = [next(fold.descriptions(r, seen=True)) for r in recordings]
-    z_all = z_of(first)
-    is_train = [r.split == "train" for r in recordings]
-    z_train = z_all[torch.tensor(is_train)]
-    z_test = z_all[~torch.tensor(is_train)]
-    right = {"train": 100 * arm_right(decoder, z_train, train), "test": 100 * arm_right(decoder, z_test, test)}
+    right = {split: 100 * arm_right(decoder, agent, fold, rs) for split, rs in (("train", train), ("test", test))}
     print(
         f"{args.checkpoint}: units {args.units}, z every step {args.z_every_step}, {args.iterations} iterations "
         f"({time.perf_counter() - start:.0f} s), joint MSE {loss.item():.4f}: arm right on training patterns "

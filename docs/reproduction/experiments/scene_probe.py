@@ -18,14 +18,13 @@ import itertools
 from collections import defaultdict
 
 import numpy as np
-import torch
 from sklearn.neural_network import MLPClassifier
 
 from rprae_rt import nao
 from rprae_train import checkpoint
 from rprae_train.agent import ModelAgent
 from rprae_train.folds import Fold
-from rprae_train.metrics import ARM_COLUMNS
+from rprae_train.metrics import ARM_COLUMNS, instructed_arm
 
 VERBS, COLORS, SPEEDS = ("push", "pull", "slide"), ("red", "green", "yellow"), ("slowly", "fast")
 
@@ -36,7 +35,7 @@ def moving_arm(joints: np.ndarray) -> str:
 
 
 def pattern_of(verb: str, color: str, speed: str, scene: nao.Recording) -> tuple[int, str]:
-    arm = "left" if color == scene.left_color else "right"
+    arm = instructed_arm(color, scene.left_color, scene.right_color)
     index = (0 if speed == "slowly" else 36) + 6 * scene.arrangement + 3 * (arm == "right") + VERBS.index(verb)
     return index, arm
 
@@ -68,15 +67,11 @@ def probe(path: str, recordings: list[nao.Recording]) -> None:
         print(f"  {s} patterns: the arm on the color's side {100 * np.mean(right[s]):.1f}% of {len(right[s])}")
     bad = [f"{p} ({s}, {nao.movement(p)})" for (s, p), w in sorted(wrong.items()) if np.mean(w) > 0.5]
     print("  wrong in most sessions:", ", ".join(bad) or "none")
-    print(f"  MLP on (z of the description, image): test arm {100 * mlp_on_inputs(model, fold, recordings):.1f}%")
+    print(f"  MLP on (z of the description, image): test arm {100 * mlp_on_inputs(agent, fold, recordings):.1f}%")
 
 
-def mlp_on_inputs(model: torch.nn.Module, fold: Fold, recordings: list[nao.Recording]) -> float:
-    from rprae_train.agent import _INDEX
-
-    words = [next(fold.descriptions(r, seen=True)) for r in recordings]
-    with torch.no_grad():
-        z = model.encode_description(torch.tensor([[_INDEX[w] for w in d] for d in words])).numpy()
+def mlp_on_inputs(agent: ModelAgent, fold: Fold, recordings: list[nao.Recording]) -> float:
+    z = agent.encode_descriptions([next(fold.descriptions(r, seen=True)) for r in recordings]).numpy()
     x = np.concatenate([z, np.stack([r.image for r in recordings])], axis=1)
     arm = np.array([r.arm for r in recordings])
     train = np.array([r.split == "train" for r in recordings])
