@@ -48,6 +48,16 @@ def test_unpaired_combinations_are_by_pattern_or_by_meaning():
         TrainConfig(unpaired="groups")  # type: ignore[arg-type]
 
 
+def test_the_decoder_refit_is_off_unless_asked_and_adds_its_iterations():
+    assert TrainConfig().decoder_refit == 0 and TrainConfig(iterations=10).total_iterations == 10
+    assert TrainConfig(iterations=10, decoder_refit=4).total_iterations == 14
+    older = TrainConfig().to_dict()
+    del older["decoder_refit"]
+    assert TrainConfig.from_dict(older).decoder_refit == 0
+    with pytest.raises(ValueError, match="decoder_refit must be 0 .none. or more iterations, got -1"):
+        TrainConfig(decoder_refit=-1)
+
+
 def test_the_retrofit_layer_learns_at_the_autoencoders_rate_unless_told():
     assert all(p.train.retrofit_lr is None for p in config.PRESETS.values())
     older = TrainConfig().to_dict()
@@ -94,14 +104,18 @@ def test_the_cli_sets_weights_the_stop_gradient_and_n_ini_of_a_run(tmp_path):
                 "7",
                 "--unpaired",
                 "meaning",
+                "--decoder-refit",
+                "2",
             ]
         )
         == 0
     )
     stored = TrainConfig.from_dict(checkpoint.read(tmp_path / "a" / "checkpoint.pt")["train_config"])
     assert stored.loss_weights == LossWeights(stop=0.1) and not stored.detach_stop and stored.n_ini == 7
-    assert stored.unpaired == "meaning"
+    assert stored.unpaired == "meaning" and stored.decoder_refit == 2
+    assert checkpoint.read(tmp_path / "a" / "checkpoint.pt")["iteration"] == 3  # 1 + the refit's 2
     assert cli.main([*args, "--out", str(tmp_path / "b"), "--loss-weights", "stop=-1"]) == 2
+    assert cli.main([*args, "--out", str(tmp_path / "c"), "--decoder-refit", "-1"]) == 2
 
 
 @pytest.mark.parametrize("field", ["iterations", "batch", "n_ch", "checkpoint_every", "threads"])

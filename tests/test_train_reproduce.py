@@ -321,3 +321,16 @@ def test_the_protocol_says_which_combinations_the_binding_loss_does_not_treat_as
 
     assert said("cpu") == "combinations of the same action pattern"
     assert "descriptions mean the same" in said("cpu-meaning")
+
+
+def test_the_protocol_says_when_the_action_decoder_was_refitted():
+    from rprae_train import report
+
+    def said(preset: str) -> str:
+        return report._stop_and_clip(
+            report.Context(plan.Settings(Path("data"), Path("out"), preset=preset), [], {}, {}, 1, 0.0, {})
+        )
+
+    assert "decoder_refit" not in said("cpu-meaning")
+    assert "after Algorithm 1's 12,000 iterations the action decoder is re-initialized" in said("cpu-meaning-refit")
+    assert "alone for 6,000 more" in said("cpu-meaning-refit")

@@ -86,6 +86,52 @@ def test_the_updated_parts_gradient_is_clipped_to_the_configured_norm(small_embe
             assert (norm <= 1e-3 * 1.0001) == (clip > 0), (clip, ae, norm)
 
 
+def test_the_decoder_refit_trains_a_re_initialized_action_decoder_alone(small_embeddings, fake_data):
+    emb, _ = small_embeddings
+    t = trainer(emb, fake_data, iterations=4, decoder_refit=3)
+    for _ in range(4):
+        t.step()
+    decoder = [p for m in t.model.action.decoder_modules() for p in m.parameters()]
+    ids = {id(p) for p in decoder}
+    rest = [p for p in t.model.parameters() if id(p) not in ids]
+    trained, before = [p.detach().clone() for p in decoder], [p.detach().clone() for p in rest]
+    fresh = trainer(emb, fake_data, iterations=4, decoder_refit=3)
+    fresh._reset_decoder()
+    initial = [p.detach().clone() for m in fresh.model.action.decoder_modules() for p in m.parameters()]
+    assert set(t.step()) == {"action", "stop", "total"}
+    assert all(torch.equal(a, b) for a, b in zip(before, rest)), "only the decoder may change"
+    assert not any(torch.equal(a, b) for a, b in zip(trained, decoder))
+    moved = sum(torch.linalg.vector_norm(p - a).item() for p, a in zip(decoder, initial))
+    kept = sum(torch.linalg.vector_norm(p - a).item() for p, a in zip(decoder, trained))
+    assert moved < kept / 10, "one step from the seed's initial weights, not from the trained ones"
+    t.step(), t.step()
+    assert t.iteration == 7 and t.meta().finished
+
+
+def test_a_finished_run_gets_a_decoder_refit_as_if_asked_for_from_the_start_and_resumes_within_it(
+    small_embeddings, fake_data, tmp_path
+):
+    emb, _ = small_embeddings
+    recordings = nao.load(fake_data)
+
+    def run(refit: int, iterations: int = 10) -> train.Run:
+        p = config.preset("tiny", embed_dim=emb.dim, iterations=iterations, decoder_refit=refit, checkpoint_every=4)
+        return train.Run("rprae", p, 2, 7, emb)
+
+    train.train(run(0), recordings, tmp_path / "later", progress=False)
+    train.train(run(5), recordings, tmp_path / "later", resume=True, progress=False)  # stopped within the refit
+    train.train(run(8), recordings, tmp_path / "later", resume=True, progress=False)
+    train.train(run(8), recordings, tmp_path / "direct", progress=False)
+    a, b = (checkpoint.read(tmp_path / d / "checkpoint.pt") for d in ("later", "direct"))
+    assert a["iteration"] == b["iteration"] == 18 and a["finished"] and a["train_config"] == b["train_config"]
+    for name, x in a["model_state"].items():
+        assert torch.equal(x, b["model_state"][name]), name
+    log = [json.loads(line) for line in (tmp_path / "later" / "log.jsonl").read_text().splitlines()]
+    assert [r["iteration"] for r in log] == list(range(1, 19)) and "binding" not in log[-1]
+    with pytest.raises(ValueError, match="in its decoder refit after 10 iterations of Algorithm 1, this run has 12"):
+        train.train(run(8, iterations=12), recordings, tmp_path / "later", resume=True, progress=False)
+
+
 def test_same_seed_same_weights(small_embeddings, fake_data):
     emb, _ = small_embeddings
     a, b = trainer(emb, fake_data), trainer(emb, fake_data)

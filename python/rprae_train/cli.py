@@ -142,6 +142,13 @@ def register_train(sub: Any) -> None:
         help="Eq. 3's unpaired combinations: all but those of one action pattern (default the preset's), or also "
         "all but those whose descriptions mean the same",
     )
+    p.add_argument(
+        "--decoder-refit",
+        type=int,
+        metavar="N",
+        help="then N iterations that train a re-initialized action decoder alone on the frozen action encoder's "
+        "latent (default the preset's, 0); with --resume, a finished run gets one",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=_needs_training_tools(train_command))
 
@@ -164,6 +171,7 @@ def train_command(args: argparse.Namespace) -> int:
             "retrofit_noise",
             "grad_clip",
             "unpaired",
+            "decoder_refit",
         )
         if getattr(args, k) is not None
     }

@@ -116,7 +116,7 @@ def run_all(
         retry_exceptions=False,
     )
 
-    bar = tqdm(total=preset.iterations * len(runs), desc="reproduce (ray)", unit="it", disable=not progress)
+    bar = tqdm(total=preset.total_iterations * len(runs), desc="reproduce (ray)", unit="it", disable=not progress)
     try:
         with _announced(settings.out) as driver:
             shared = ray.put(sequences)
@@ -131,7 +131,7 @@ def run_all(
                         raise RuntimeError(f"run {spec.name} failed on the cluster: {_cause(e)}") from e
                     land(files, settings.folder(spec))
                     done[spec.name] = result
-                bar.update(reached(settings, runs, preset.iterations) - bar.n)
+                bar.update(reached(settings, runs, preset.total_iterations) - bar.n)
                 bar.set_postfix_str(f"{len(done)}/{len(runs)} runs done")
     finally:
         bar.close()

@@ -114,6 +114,11 @@ class TrainConfig:
     # pushes synonyms apart and each action's z towards its arrangement (docs/reproduction/README.md,
     # "Unpaired by meaning").
     unpaired: Unpaired = "pattern"
+    # Then this many iterations that train a re-initialized action decoder (its initial state, recurrence and
+    # both heads) alone, on the frozen action encoder's z. Trained jointly, the decoder learns each movement's
+    # arm from z while z is still forming and never reads it from the image; a fresh one on the finished z
+    # does (docs/reproduction/README.md, "A decoder refitted on the finished z"). 0: the paper's training.
+    decoder_refit: int = 0
     checkpoint_every: int = 500
     threads: int = 1  # torch threads; folds run as parallel processes instead
 
@@ -121,6 +126,8 @@ class TrainConfig:
         for name in ("iterations", "batch", "n_ch", "checkpoint_every", "threads"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be at least 1, got {getattr(self, name)}")
+        if self.decoder_refit < 0:
+            raise ValueError(f"decoder_refit must be 0 (none) or more iterations, got {self.decoder_refit}")
         if self.joint_from is not None and (self.joint_from < 0 or self.schedule != "alternate"):
             raise ValueError(
                 f"joint_from needs the alternate schedule and an iteration >= 0, got {self.joint_from!r} with "
@@ -140,6 +147,11 @@ class TrainConfig:
                 f"retrofit_noise_on must name parts of speech among {', '.join(PARTS_OF_SPEECH)}, "
                 f"got {self.retrofit_noise_on!r}"
             )
+
+    @property
+    def total_iterations(self) -> int:
+        """Algorithm 1's iterations and the decoder refit's."""
+        return self.iterations + self.decoder_refit
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -196,6 +208,12 @@ PRESETS: dict[str, Preset] = {
     # cpu with Eq. 3's unpaired combinations by meaning (TrainConfig.unpaired), for rPRAE and PRAE alike.
     "cpu-meaning": Preset(
         "cpu-meaning", ModelConfig(units=100, z_dim=100), TrainConfig(iterations=12_000, unpaired="meaning")
+    ),
+    # cpu-meaning, then a decoder refit of 6,000 iterations (TrainConfig.decoder_refit), for rPRAE and PRAE alike.
+    "cpu-meaning-refit": Preset(
+        "cpu-meaning-refit",
+        ModelConfig(units=100, z_dim=100),
+        TrainConfig(iterations=12_000, unpaired="meaning", decoder_refit=6_000),
     ),
     # For tests: seconds, not minutes.
     "tiny": Preset(

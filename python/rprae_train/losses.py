@@ -53,6 +53,24 @@ def same_combinations(batch: Batch, unpaired: Unpaired = "pattern") -> torch.Ten
     return same
 
 
+def joint_mse(joints: torch.Tensor, batch: Batch) -> torch.Tensor:
+    """The MSE of decoded joints (B, T, 10) over the rows after the first that the recordings have."""
+    t = torch.arange(joints.shape[1], device=joints.device)[None, :]
+    rows = (t >= 1) & (t < batch.lengths[:, None])
+    return ((joints - batch.joints) ** 2)[rows].mean()
+
+
+def decoding(model: RPRAE, z: torch.Tensor, batch: Batch, detach_stop: bool = True) -> dict[str, torch.Tensor]:
+    """'action', the joint MSE, and 'stop', the end-of-action BCE, of the batch's actions decoded from z (B, Z)."""
+    steps = batch.joints.shape[1]
+    joints, stop_logits = model.action.decode(z, batch.joints[:, 0], batch.image, steps, detach_stop)
+    t = torch.arange(1, steps, device=joints.device)[None, :]
+    return {
+        "action": joint_mse(joints, batch),
+        "stop": F.binary_cross_entropy_with_logits(stop_logits[:, 1:], (t >= batch.lengths[:, None] - 1).float()),
+    }
+
+
 def compute(
     model: RPRAE,
     batch: Batch,
@@ -82,17 +100,10 @@ def compute(
     with record_function("action forward"), torch.set_grad_enabled(action and torch.is_grad_enabled()):
         z_act = model.action.encode(batch.joints, batch.image, batch.lengths)
         if action:
-            steps = batch.joints.shape[1]
-            joints, stop_logits = model.action.decode(z_act, batch.joints[:, 0], batch.image, steps, detach_stop)
-            t = torch.arange(steps, device=joints.device)[None, :]
-            rows = (t >= 1) & (t < batch.lengths[:, None])  # generated rows that exist in the recording
-            out["action"] = ((joints - batch.joints) ** 2)[rows].mean()
-            out["stop"] = F.binary_cross_entropy_with_logits(
-                stop_logits[:, 1:], (t[:, 1:] >= batch.lengths[:, None] - 1).float()
-            )
+            out.update(decoding(model, z_act, batch, detach_stop))
             if weights.crossed:  # the decoder must then read the arm from the image: a description cannot tell it
-                crossed, _ = model.action.decode(z_dsc, batch.joints[:, 0], batch.image, steps, detach_stop)
-                out["crossed"] = ((crossed - batch.joints) ** 2)[rows].mean()
+                crossed, _ = model.action.decode(z_dsc, batch.joints[:, 0], batch.image, batch.joints.shape[1])
+                out["crossed"] = joint_mse(crossed, batch)
 
     with record_function("binding forward"):
         out["binding"] = binding(z_act, z_dsc, same_combinations(batch, unpaired), model.cfg.margin)

@@ -130,6 +130,10 @@ class ActionRAE(nn.Module):
         self.out = nn.Linear(cfg.units, cfg.n_joints)
         self.stop = nn.Linear(cfg.units + cfg.z_dim, 1)  # reads (h, z)
 
+    def decoder_modules(self) -> list[nn.Module]:
+        """What decodes z: the initial state, the recurrence, the joints and the end-of-action heads."""
+        return [self.init_state, self.decoder, self.out, self.stop]
+
     def encode(self, joints: torch.Tensor, image: torch.Tensor, lengths: torch.Tensor) -> torch.Tensor:
         """joints (B, T, 10), image (B, 10) fed at every step, lengths (B,) -> z_act (B, Z)."""
         x = torch.cat([joints, image[:, None, :].expand(-1, joints.shape[1], -1)], dim=2)

@@ -335,6 +335,12 @@ def _stop_and_clip(ctx: Context) -> str:
             f" the global gradient norm of the part an iteration updates is clipped to {t.grad_clip:g} "
             "(`TrainConfig.grad_clip`);"
         )
+    if t.decoder_refit:
+        parts.append(
+            f" after Algorithm 1's {t.iterations:,} iterations the action decoder is re-initialized and trained "
+            f"alone for {t.decoder_refit:,} more on the frozen action encoder's latent "
+            "(`TrainConfig.decoder_refit`; not the paper's);"
+        )
     return "".join(parts)
 
 

@@ -63,7 +63,7 @@ def run_all(runs: list[RunSpec], settings: Settings, jobs: int, *, progress: boo
 
     from rprae_train import config
 
-    per_run = config.PRESETS[settings.preset].train.iterations
+    per_run = config.PRESETS[settings.preset].train.total_iterations
     done: dict[str, RunResult] = {}
 
     bar = tqdm(

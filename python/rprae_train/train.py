@@ -5,7 +5,8 @@ Algorithm 1: on iteration i the autoencoders are updated when
 each by its own Adam optimizer so that a frozen part does not move through
 momentum. PRAE (no retrofit) updates the autoencoders on every iteration;
 the "joint" schedule (an ablation) updates both on every iteration, and
-`joint_from` switches Algorithm 1 to it from that iteration on.
+`joint_from` switches Algorithm 1 to it from that iteration on. Then, with `decoder_refit`, a re-initialized
+action decoder is trained alone on the frozen action encoder's z (`Trainer.refit_step`).
 """
 
 from __future__ import annotations
@@ -133,6 +134,7 @@ class Trainer:
             if use_noise
             else None
         )
+        self.opt_dec: torch.optim.Optimizer | None = None  # the decoder refit's, made on its first iteration
         self.iteration = 0
 
     def sample(self) -> np.ndarray:
@@ -147,7 +149,9 @@ class Trainer:
         return draw.to(self.device)  # drawn on the CPU: the same noise on every device
 
     def step(self) -> dict[str, float]:
-        """One iteration of Algorithm 1; returns its losses."""
+        """One iteration of Algorithm 1, or of the decoder refit after it; returns its losses."""
+        if self.iteration >= self.cfg.iterations:
+            return self.refit_step()
         ae, rf = updates(self.iteration, self.cfg, self.opt_rf is not None)
         self.model.train()
         with record_function("batch"):
@@ -169,13 +173,47 @@ class Trainer:
         with record_function("optimizer"):
             for updated, opt in ((ae, self.opt_ae), (rf, self.opt_rf)):
                 if updated and opt is not None:
-                    if self.cfg.grad_clip > 0:
-                        torch.nn.utils.clip_grad_norm_(
-                            [p for g in opt.param_groups for p in g["params"]], self.cfg.grad_clip
-                        )
-                    opt.step()
+                    self._update(opt)
         self.iteration += 1
         return {k: float(v.detach()) for k, v in out.items()}
+
+    def refit_step(self) -> dict[str, float]:
+        """One iteration of the decoder refit: the joint and end-of-action losses of the batch decoded from the
+        frozen action encoder's z, which update only the decoder (the first one re-initializes it)."""
+        if self.opt_dec is None:
+            self._reset_decoder()
+        self.model.train()
+        batch = self.data.batch(self.sample())
+        with torch.no_grad():
+            z = self.model.action.encode(batch.joints, batch.image, batch.lengths)
+        out = losses.decoding(self.model, z, batch, self.cfg.detach_stop)
+        out["total"] = self.cfg.loss_weights.action * out["action"] + self.cfg.loss_weights.stop * out["stop"]
+        assert self.opt_dec is not None
+        self.opt_dec.zero_grad(set_to_none=True)
+        torch.autograd.backward(out["total"])
+        self._update(self.opt_dec)
+        self.iteration += 1
+        return {k: float(v.detach()) for k, v in out.items()}
+
+    def _reset_decoder(self) -> None:
+        """The action decoder's initial weights drawn from the run's seed alone, and its own optimizer."""
+        forked = [self.device.index or 0] if self.device.type == "cuda" else []
+        with torch.random.fork_rng(devices=forked):
+            torch.manual_seed(self.run.seed)
+            for m in self.model.action.decoder_modules():
+                for part in m.modules():
+                    if isinstance(part, (torch.nn.Linear, torch.nn.LSTMCell)):
+                        part.reset_parameters()
+        self.opt_dec = self._decoder_optimizer()
+
+    def _decoder_optimizer(self) -> torch.optim.Optimizer:
+        params = [p for m in self.model.action.decoder_modules() for p in m.parameters()]
+        return torch.optim.Adam(params, lr=self.cfg.lr)
+
+    def _update(self, opt: torch.optim.Optimizer) -> None:
+        if self.cfg.grad_clip > 0:
+            torch.nn.utils.clip_grad_norm_([p for g in opt.param_groups for p in g["params"]], self.cfg.grad_clip)
+        opt.step()
 
     def meta(self) -> checkpoint.Meta:
         return checkpoint.Meta(
@@ -188,7 +226,7 @@ class Trainer:
             train_config=self.cfg.to_dict(),
             embeddings=self.run.embeddings.record().to_dict(),
             iteration=self.iteration,
-            finished=self.iteration >= self.cfg.iterations,
+            finished=self.iteration >= self.cfg.total_iterations,
             scenes=self.scenes,
             initial_posture=self.initial_posture,
         )
@@ -200,6 +238,7 @@ class Trainer:
             "optimizers": {
                 "autoencoders": self.opt_ae.state_dict(),
                 "retrofit": self.opt_rf.state_dict() if self.opt_rf else None,
+                "decoder": self.opt_dec.state_dict() if self.opt_dec else None,
             },
             "sampler": _plain(self.rng.bit_generator.state),
         }
@@ -212,22 +251,33 @@ class Trainer:
             "model_config": ModelConfig.from_dict(state["model_config"]).to_dict(),
             "train_config": TrainConfig.from_dict(state["train_config"]).to_dict(),
         }
-        # A run may be continued past its iteration count (nothing depends on it: the learning rate is constant).
-        extended = {**state, "train_config": {**state["train_config"], "iterations": self.cfg.iterations}}
+        # A run may be continued past its iteration count (nothing depends on it: the learning rate is constant),
+        # and given a decoder refit or a longer one.
+        lengths = {"iterations": self.cfg.iterations, "decoder_refit": self.cfg.decoder_refit}
+        extended = {**state, "train_config": {**state["train_config"], **lengths}}
         for key in checkpoint.Meta.RESUME:
             if extended[key] != mine[key]:
                 raise ValueError(
                     f"cannot resume: the checkpoint's {key} is {state[key]!r}, this run's is {mine[key]!r}"
                 )
-        if int(state["iteration"]) > self.cfg.iterations:
+        iteration, theirs = int(state["iteration"]), state["train_config"]["iterations"]
+        if iteration > self.cfg.total_iterations:
             raise ValueError(
-                f"cannot resume: the checkpoint is at iteration {state['iteration']}, past this run's "
-                f"{self.cfg.iterations} iterations"
+                f"cannot resume: the checkpoint is at iteration {iteration}, past this run's "
+                f"{self.cfg.total_iterations} iterations"
+            )
+        if iteration > theirs and theirs != self.cfg.iterations:
+            raise ValueError(
+                f"cannot resume: the checkpoint is in its decoder refit after {theirs} iterations of Algorithm 1, "
+                f"this run has {self.cfg.iterations}"
             )
         self.model.load_state_dict(state["model_state"])
         self.opt_ae.load_state_dict(state["optimizers"]["autoencoders"])
         if self.opt_rf is not None:
             self.opt_rf.load_state_dict(state["optimizers"]["retrofit"])
+        if state["optimizers"].get("decoder") is not None:
+            self.opt_dec = self._decoder_optimizer()
+            self.opt_dec.load_state_dict(state["optimizers"]["decoder"])
         self.rng.bit_generator.state = state["sampler"]
         self.iteration = int(state["iteration"])
 
@@ -239,10 +289,10 @@ def _plain(state: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def train(run: Run, sequences: list[Recording], out: Path, *, resume: bool = False, progress: bool = True) -> Path:
-    """Train to the preset's iteration count; returns the checkpoint path (out/checkpoint.pt).
+    """Train to the preset's iteration count (and its decoder refit); returns the checkpoint path (out/checkpoint.pt).
 
     out/log.jsonl gets one line per iteration (retrofit-only iterations have no
-    action and stop losses: they are not computed); a checkpoint is written every
+    action and stop losses: they are not computed; the refit's only those); a checkpoint is written every
     `checkpoint_every` iterations and at the end. With `resume`, an existing
     checkpoint is continued (the log is cut back to it). One process at a time trains a folder (`exclusive`).
     """
@@ -285,7 +335,7 @@ def _train(trainer: Trainer, run: Run, out: Path, resume: bool, progress: bool) 
         _cut_log(log, trainer.iteration)
     elif log.exists():
         log.unlink()
-    total = trainer.cfg.iterations
+    total = trainer.cfg.total_iterations
     bar = tqdm(
         total=total,
         initial=trainer.iteration,
@@ -294,6 +344,7 @@ def _train(trainer: Trainer, run: Run, out: Path, resume: bool, progress: bool) 
         dynamic_ncols=True,
     )
     shown: dict[str, float] = {}  # Algorithm 1's retrofit phases have no action loss: the bar keeps the last one
+    nan = float("nan")
     with open(log, "a") as f:
         while trainer.iteration < total:
             start = time.perf_counter()
@@ -304,9 +355,9 @@ def _train(trainer: Trainer, run: Run, out: Path, resume: bool, progress: bool) 
             bar.update(1)
             shown.update(values)
             bar.set_postfix(
-                dsc=f"{shown['description']:.3f}",
-                act=f"{shown.get('action', float('nan')):.4f}",
-                bind=f"{shown['binding']:.3f}",
+                dsc=f"{shown.get('description', nan):.3f}",
+                act=f"{shown.get('action', nan):.4f}",
+                bind=f"{shown.get('binding', nan):.3f}",
             )
             if trainer.iteration % trainer.cfg.checkpoint_every == 0 or trainer.iteration == total:
                 f.flush()

@@ -1,20 +1,23 @@
 """Train a fresh action decoder alone on a trained model's description z and the initial image: which arm on test?
 
     python docs/reproduction/experiments/decoder_probe.py --data ../shared/datasets/prae_nao CHECKPOINT \
-        [--units 100] [--iterations 3000] [--z-every-step] [--seed 0]
+        [--units 100] [--iterations 3000] [--every N] [--z-every-step] [--from description|action]
+        [--grad-clip G] [--seed 0] [--own]
 
 The checkpoint's description encoder stays frozen. The new decoder has the model's form (z -> initial state,
 each step fed its previous joints and the image; `--z-every-step` also feeds z) and learns only the joints
-of the 54 training patterns from the z of a random seen description of each; then it acts the first seen
-description of every recording, and the arm that moves more is compared with the recording's. Against the
-model's own decoder (trained on the action encoder's z, `scene_probe.py`): does learning from descriptions
-alone compose the arm?
+of the 54 training patterns from the z of a random seen description of each (`--from action`: from the
+action encoder's z of the recording, as the model's own decoder learns); then it acts the first seen
+description of every recording, and the arm that moves more is compared with the recording's (`--every N`:
+also every N iterations). Against the model's own decoder (`scene_probe.py`): does learning from
+descriptions alone compose the arm? `--own` measures the checkpoint's own decoder the same way instead.
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+from collections.abc import Callable
 
 import numpy as np
 import torch
@@ -46,7 +49,9 @@ class Decoder(nn.Module):
         return torch.stack(rows, dim=1)
 
 
-def arm_right(decoder: Decoder, agent: ModelAgent, fold: Fold, recordings: list[nao.Recording]) -> float:
+def arm_right(
+    decoder: Callable[..., torch.Tensor], agent: ModelAgent, fold: Fold, recordings: list[nao.Recording]
+) -> float:
     """The share of `recordings` whose first seen description the decoder acts with their arm."""
     z = agent.encode_descriptions([next(fold.descriptions(r, seen=True)) for r in recordings])
     with torch.no_grad():
@@ -62,8 +67,12 @@ def main() -> None:
     ap.add_argument("checkpoint")
     ap.add_argument("--units", type=int, default=100)
     ap.add_argument("--iterations", type=int, default=3000)
+    ap.add_argument("--every", type=int, default=0, help="also report the arms every N iterations")
     ap.add_argument("--z-every-step", action="store_true")
+    ap.add_argument("--from", dest="source", choices=("description", "action"), default="description")
+    ap.add_argument("--grad-clip", type=float, default=0.0, help="the largest gradient norm (0: none), as in training")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--own", action="store_true", help="measure the checkpoint's own decoder; train none")
     args = ap.parse_args()
     torch.manual_seed(args.seed)
     torch.set_num_threads(1)  # a small model: one thread is as fast, and leaves the other core to a training
@@ -74,25 +83,43 @@ def main() -> None:
     train = [r for r in recordings if r.split == "train"]
     test = [r for r in recordings if r.split == "test"]
     seen = [list(fold.descriptions(r, seen=True)) for r in train]
+    if args.own:
+        own = lambda z, start, image, steps: model.action.decode(z, start, image, steps)[0]  # noqa: E731
+        right = {split: 100 * arm_right(own, agent, fold, rs) for split, rs in (("train", train), ("test", test))}
+        print(
+            f"{args.checkpoint}: its own decoder: arm right on training patterns {right['train']:.1f}%, on test "
+            f"patterns {right['test']:.1f}%"
+        )
+        return
 
     decoder = Decoder(model.cfg.z_dim, args.units, args.z_every_step)
     opt = torch.optim.Adam(decoder.parameters(), 1e-3)
     padded, lengths = (torch.from_numpy(a) for a in _arrays.pad([r.joints for r in train]))
     images = torch.from_numpy(np.stack([r.image for r in train]))
     t = torch.arange(padded.shape[1])[None, :]
+    with torch.no_grad():
+        z_act = model.action.encode(padded, images, lengths)
     start = time.perf_counter()
-    for _ in range(args.iterations):
+    for it in range(1, args.iterations + 1):
         idx = rng.integers(0, len(train), 120)
-        z = agent.encode_descriptions([seen[i][rng.integers(len(seen[i]))] for i in idx])
+        if args.source == "action":
+            z = z_act[idx]
+        else:
+            z = agent.encode_descriptions([seen[i][rng.integers(len(seen[i]))] for i in idx])
         acted = decoder(z, padded[idx, 0], images[idx], padded.shape[1])
         rows = (t >= 1) & (t < lengths[idx][:, None])
         loss = ((acted - padded[idx]) ** 2)[rows].mean()
         opt.zero_grad()
         loss.backward()
+        if args.grad_clip:
+            torch.nn.utils.clip_grad_norm_(decoder.parameters(), args.grad_clip)
         opt.step()
+        if args.every and it % args.every == 0 and it < args.iterations:
+            print(f"  {it}: arm right on test patterns {100 * arm_right(decoder, agent, fold, test):.1f}%", flush=True)
     right = {split: 100 * arm_right(decoder, agent, fold, rs) for split, rs in (("train", train), ("test", test))}
     print(
-        f"{args.checkpoint}: units {args.units}, z every step {args.z_every_step}, {args.iterations} iterations "
+        f"{args.checkpoint}: from the {args.source} z, units {args.units}, z every step {args.z_every_step}, "
+        f"{args.iterations} iterations "
         f"({time.perf_counter() - start:.0f} s), joint MSE {loss.item():.4f}: arm right on training patterns "
         f"{right['train']:.1f}%, on test patterns {right['test']:.1f}%"
     )
