@@ -209,6 +209,11 @@ PRESETS: dict[str, Preset] = {
     "cpu-meaning": Preset(
         "cpu-meaning", ModelConfig(units=100, z_dim=100), TrainConfig(iterations=12_000, unpaired="meaning")
     ),
+    # cpu, then a decoder refit of 6,000 iterations (TrainConfig.decoder_refit), for rPRAE and PRAE alike: the
+    # next default's candidate (docs/reproduction/README.md, "A decoder refitted on the finished z").
+    "cpu-refit": Preset(
+        "cpu-refit", ModelConfig(units=100, z_dim=100), TrainConfig(iterations=12_000, decoder_refit=6_000)
+    ),
     # cpu-meaning, then a decoder refit of 6,000 iterations (TrainConfig.decoder_refit), for rPRAE and PRAE alike.
     "cpu-meaning-refit": Preset(
         "cpu-meaning-refit",
