@@ -54,6 +54,12 @@ def test_algorithm_1_schedule():
         config.TrainConfig(schedule="joint", joint_from=10)
 
 
+def assert_same_weights(a: dict, b: dict) -> None:
+    """Two checkpoints' weights are bitwise equal."""
+    for name, x in a["model_state"].items():
+        assert torch.equal(x, b["model_state"][name]), name
+
+
 def snapshot(module: torch.nn.Module) -> list[torch.Tensor]:
     return [p.detach().clone() for p in module.parameters()]
 
@@ -124,8 +130,7 @@ def test_a_finished_run_gets_a_decoder_refit_as_if_asked_for_from_the_start_and_
     train.train(run(8), recordings, tmp_path / "direct", progress=False)
     a, b = (checkpoint.read(tmp_path / d / "checkpoint.pt") for d in ("later", "direct"))
     assert a["iteration"] == b["iteration"] == 18 and a["finished"] and a["train_config"] == b["train_config"]
-    for name, x in a["model_state"].items():
-        assert torch.equal(x, b["model_state"][name]), name
+    assert_same_weights(a, b)
     log = [json.loads(line) for line in (tmp_path / "later" / "log.jsonl").read_text().splitlines()]
     assert [r["iteration"] for r in log] == list(range(1, 19)) and "binding" not in log[-1]
     with pytest.raises(ValueError, match="in its decoder refit after 10 iterations of Algorithm 1, this run has 12"):
@@ -199,8 +204,7 @@ def test_a_finished_run_trains_on_to_a_larger_iteration_count_as_if_it_had_been_
     train.train(run(24), recordings, tmp_path / "direct", progress=False)
     a, b = (checkpoint.read(tmp_path / d / "checkpoint.pt") for d in ("longer", "direct"))
     assert a["iteration"] == b["iteration"] == 24 and a["finished"] and a["train_config"] == b["train_config"]
-    for name, x in a["model_state"].items():
-        assert torch.equal(x, b["model_state"][name]), name
+    assert_same_weights(a, b)
     with pytest.raises(ValueError, match="the checkpoint is at iteration 24, past this run's 12 iterations"):
         train.train(run(12), recordings, tmp_path / "longer", resume=True, progress=False)
 
@@ -287,8 +291,7 @@ def test_resume_after_sigkill_gives_the_weights_of_an_uninterrupted_run(small_em
     a = checkpoint.read(tmp_path / "full" / "checkpoint.pt")
     b = checkpoint.read(tmp_path / "killed" / "checkpoint.pt")
     assert a["finished"] and b["finished"] and a["iteration"] == b["iteration"] == 400
-    for name, x in a["model_state"].items():
-        assert torch.equal(x, b["model_state"][name]), name
+    assert_same_weights(a, b)
     iterations = [json.loads(line)["iteration"] for line in log.read_text().splitlines()]
     assert iterations == list(range(1, 401))
 

@@ -107,5 +107,10 @@ def compute(
 
     with record_function("binding forward"):
         out["binding"] = binding(z_act, z_dsc, same_combinations(batch, unpaired), model.cfg.margin)
-    out["total"] = sum((getattr(weights, k) * v for k, v in out.items()), torch.zeros(()))
+    out["total"] = total(out, weights)
     return out
+
+
+def total(terms: dict[str, torch.Tensor], weights: LossWeights) -> torch.Tensor:
+    """The terms' sum by `weights` (each key a LossWeights field)."""
+    return sum((getattr(weights, k) * v for k, v in terms.items()), torch.zeros(()))

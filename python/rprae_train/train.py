@@ -187,7 +187,7 @@ class Trainer:
         with torch.no_grad():
             z = self.model.action.encode(batch.joints, batch.image, batch.lengths)
         out = losses.decoding(self.model, z, batch, self.cfg.detach_stop)
-        out["total"] = self.cfg.loss_weights.action * out["action"] + self.cfg.loss_weights.stop * out["stop"]
+        out["total"] = losses.total(out, self.cfg.loss_weights)
         assert self.opt_dec is not None
         self.opt_dec.zero_grad(set_to_none=True)
         torch.autograd.backward(out["total"])

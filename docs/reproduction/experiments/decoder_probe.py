@@ -97,8 +97,9 @@ def main() -> None:
     padded, lengths = (torch.from_numpy(a) for a in _arrays.pad([r.joints for r in train]))
     images = torch.from_numpy(np.stack([r.image for r in train]))
     t = torch.arange(padded.shape[1])[None, :]
-    with torch.no_grad():
-        z_act = model.action.encode(padded, images, lengths)
+    if args.source == "action":
+        with torch.no_grad():
+            z_act = model.action.encode(padded, images, lengths)
     start = time.perf_counter()
     for it in range(1, args.iterations + 1):
         idx = rng.integers(0, len(train), 120)
