@@ -106,6 +106,23 @@ class TestFiles:
             embeddings.load(bad, format="xml")  # type: ignore[arg-type]
 
 
+# the 41 tokens' table of every run since 2026-12-17 (embeddings.PINNED)
+PINNED_SHA = "c9859d185f4d933e1e3e7d96c6b4119e43e94522e12bc305d884f883ba3c3a63"
+
+
+def pinned() -> np.ndarray:
+    with np.load(embeddings.PINNED) as f:
+        return f["vectors"]
+
+
+def rewrite(path, change) -> None:
+    """Rewrite a cached word2vec table with `change` applied to the 40 words' rows."""
+    kv = KeyedVectors.load_word2vec_format(str(path), binary=True)
+    rows = [kv.key_to_index[w] for w in WORDS]
+    kv.vectors[rows] = change(kv.vectors[rows])
+    kv.save_word2vec_format(str(path), binary=True)
+
+
 @pytest.fixture(scope="module")
 def full(tmp_path_factory):
     return embeddings.sentence_encoder(words=200, cache=tmp_path_factory.mktemp("cache"))
@@ -140,6 +157,28 @@ class TestSentenceEncoder:
         assert np.all(np.diff(variances) <= 1e-6)  # principal components in decreasing order
         again = embeddings.sentence_encoder(words=100, dim=12, cache=tmp_path)
         assert again.record() == small.record()
+
+    def test_the_40_words_get_the_pinned_vectors_whatever_this_machines_numerics(self, tmp_path, monkeypatch):
+        encode = embeddings._encode
+        monkeypatch.setattr(embeddings, "_encode", lambda words: encode(words) + np.float32(3e-7))
+        table = embeddings.sentence_encoder(words=50, cache=tmp_path)
+        assert np.array_equal(table.table(WORDS), pinned())
+        assert table.record().sha256 == PINNED_SHA
+        reduced = embeddings.sentence_encoder(words=50, dim=12, cache=tmp_path)
+        assert np.array_equal(reduced.table(WORDS), reduced.projection().apply(pinned()))
+
+    def test_a_table_cached_by_another_machine_is_pinned_when_read(self, tmp_path):
+        embeddings.sentence_encoder(words=50, cache=tmp_path)
+        cached = tmp_path / "minilm-l6-v2-50-384.bin"
+        rewrite(cached, lambda v: v + np.float32(2e-6))
+        assert embeddings.sentence_encoder(words=50, cache=tmp_path).record().sha256 == PINNED_SHA
+
+    def test_another_models_vectors_are_refused_with_the_word_and_the_file(self, tmp_path):
+        embeddings.sentence_encoder(words=50, cache=tmp_path)
+        cached = tmp_path / "minilm-l6-v2-50-384.bin"
+        rewrite(cached, lambda v: v + np.float32(0.01) * (np.arange(len(v)) == 0)[:, None])  # push, first
+        with pytest.raises(ValueError, match=r"minilm-l6-v2-50-384.bin: the vector of 'push' is 0.01 from the pinned"):
+            embeddings.sentence_encoder(words=50, cache=tmp_path)
 
     def test_spec_names(self, tmp_path, monkeypatch):
         monkeypatch.setenv(embeddings.CACHE_ENV, str(tmp_path))

@@ -108,6 +108,26 @@ def test_render_formats_stored_results_and_reads_no_data_or_checkpoint(reproduct
     assert "| rPRAE, glove-6b-50d | 0 | 1 |" in per_seed and "| rPRAE, glove-6b-50d | 1 | 1 |" in per_seed
 
 
+def test_the_report_names_runs_trained_on_different_tables_of_the_same_embeddings(reproduction, tmp_path):
+    from rprae_train import report, results
+    from rprae_train.plan import Settings, plan
+
+    runs = plan(["glove-6b-50d"], [4], "glove-6b-50d")
+    done = {
+        r.name: results.check(json.loads((reproduction / "runs" / r.name / "evaluation.json").read_text()), r.name)
+        for r in runs
+    }
+    distances = {"same pattern": 1.0, "other speed": 2.0, "other": 3.0}
+    context = report.Context(Settings(tmp_path, tmp_path, "tiny"), runs, done, {}, 2, 60.0, distances)
+    assert "trained on different tables" not in report.render(context)
+    other = runs[0].name
+    done[other] = json.loads(json.dumps(done[other]))
+    done[other]["run"]["embeddings"]["sha256"] = "f" * 64
+    text = report.render(context)
+    assert "**the runs were trained on different tables**" in text
+    assert f"  - `ffffffffffffffff…`: {other}" in text
+
+
 def test_an_evaluation_without_a_field_the_report_reads_is_refused():
     from rprae_train import results
 

@@ -162,21 +162,39 @@ def _table(header: list[str], rows: list[list[str]]) -> str:
 # --- sections --------------------------------------------------------------
 
 
+def _embeddings_lines(ctx: Context) -> str:
+    """One line per embeddings, with the sha256 of the 41 tokens' table; a caution where runs differ in it."""
+    tables: dict[str, dict[str, list[str]]] = {}
+    names: dict[str, dict[str, Any]] = {}
+    for r in ctx.runs:
+        if r.name in ctx.results:
+            record = ctx.results[r.name]["run"]["embeddings"]
+            names.setdefault(r.embeddings, record)
+            tables.setdefault(r.embeddings, {}).setdefault(record["sha256"], []).append(r.name)
+    lines = []
+    for k, v in names.items():
+        shas = tables[k]
+        line = f"- `{k}`: {v['name']}, {v['dim']} dimensions, sha256 of the 41 tokens' vectors "
+        if len(shas) == 1:
+            lines.append(line + f"`{next(iter(shas))[:16]}…`")
+            continue
+        lines.append(
+            line
+            + " / ".join(f"`{sha[:16]}…` ({len(runs)} run{'s' * (len(runs) > 1)})" for sha, runs in shas.items())
+            + ": **the runs were trained on different tables** (computed on different machines before the table "
+            "was pinned), so their spread includes the tables' difference, which training amplifies like a seed's"
+        )
+        lines += [f"  - `{sha[:16]}…`: {', '.join(sorted(runs))}" for sha, runs in shas.items()]
+    return "\n".join(lines)
+
+
 def _header(ctx: Context) -> str:
     from rprae_train import config
 
     s = ctx.settings
     preset = config.PRESETS[s.preset]
     folds = sorted({r.fold for r in ctx.runs})
-    records: dict[str, dict[str, Any]] = {}
-    for r in ctx.runs:
-        if r.name in ctx.results:
-            records.setdefault(r.embeddings, ctx.results[r.name]["run"]["embeddings"])
     train_total = sum(ctx.results[r.name]["train_seconds"] for r in ctx.runs if r.name in ctx.results)
-    emb_lines = "\n".join(
-        f"- `{k}`: {v['name']}, {v['dim']} dimensions, sha256 of the 41 tokens' vectors `{v['sha256'][:16]}…`"
-        for k, v in records.items()
-    )
     return "\n".join(
         [
             "# rPRAE reproduction on the real NAO data",
@@ -193,7 +211,7 @@ def _header(ctx: Context) -> str:
             f"min; wall time of the invocation that wrote this report: {ctx.seconds / 60:.1f} "
             "min (a resumed reproduction counts only its own part).",
             "- Embeddings:",
-            f"{emb_lines}",
+            _embeddings_lines(ctx),
             f"- Every cell is the mean ± sample standard deviation over the runs of its model: {_over(ctx)}.",
         ]
     )
