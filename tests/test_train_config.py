@@ -56,6 +56,12 @@ def test_the_decoder_refit_is_off_unless_asked_and_adds_its_iterations():
     assert TrainConfig.from_dict(older).decoder_refit == 0
     with pytest.raises(ValueError, match="decoder_refit must be 0 .none. or more iterations, got -1"):
         TrainConfig(decoder_refit=-1)
+    assert TrainConfig().refit_noise == 0.0 and all(p.train.refit_noise == 0.0 for p in config.PRESETS.values())
+    del older["refit_noise"]
+    assert TrainConfig.from_dict(older).refit_noise == 0.0
+    for bad in (-0.1, float("inf"), float("nan")):
+        with pytest.raises(ValueError, match="refit_noise must be a finite number >= 0"):
+            TrainConfig(refit_noise=bad)
 
 
 def test_the_retrofit_layer_learns_at_the_autoencoders_rate_unless_told():
@@ -106,16 +112,19 @@ def test_the_cli_sets_weights_the_stop_gradient_and_n_ini_of_a_run(tmp_path):
                 "meaning",
                 "--decoder-refit",
                 "2",
+                "--refit-noise",
+                "0.05",
             ]
         )
         == 0
     )
     stored = TrainConfig.from_dict(checkpoint.read(tmp_path / "a" / "checkpoint.pt")["train_config"])
     assert stored.loss_weights == LossWeights(stop=0.1) and not stored.detach_stop and stored.n_ini == 7
-    assert stored.unpaired == "meaning" and stored.decoder_refit == 2
+    assert stored.unpaired == "meaning" and stored.decoder_refit == 2 and stored.refit_noise == 0.05
     assert checkpoint.read(tmp_path / "a" / "checkpoint.pt")["iteration"] == 3  # 1 + the refit's 2
     assert cli.main([*args, "--out", str(tmp_path / "b"), "--loss-weights", "stop=-1"]) == 2
     assert cli.main([*args, "--out", str(tmp_path / "c"), "--decoder-refit", "-1"]) == 2
+    assert cli.main([*args, "--out", str(tmp_path / "d"), "--refit-noise", "-0.1"]) == 2
 
 
 @pytest.mark.parametrize("field", ["iterations", "batch", "n_ch", "checkpoint_every", "threads"])

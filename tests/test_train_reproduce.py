@@ -354,3 +354,19 @@ def test_the_protocol_says_when_the_action_decoder_was_refitted():
     assert "decoder_refit" not in said("cpu-meaning")
     assert "after Algorithm 1's 12,000 iterations the action decoder is re-initialized" in said("cpu-meaning-refit")
     assert "alone for 6,000 more" in said("cpu-meaning-refit")
+    assert "noise" not in said("cpu-meaning-refit").split("alone for")[1].split(";")[0]
+
+
+def test_the_protocol_states_the_refit_noise(monkeypatch):
+    from rprae_train import config, report
+
+    noisy = config.PRESETS["cpu-refit"]
+    noisy = replace(noisy, name="noisy", train=replace(noisy.train, refit_noise=0.05))
+    monkeypatch.setitem(config.PRESETS, "noisy", noisy)
+    said = report._stop_and_clip(
+        report.Context(plan.Settings(Path("data"), Path("out"), preset="noisy"), [], {}, {}, 1, 0.0, {})
+    )
+    assert (
+        "alone for 6,000 more on the frozen action encoder's latent with Gaussian noise of standard deviation 0.05"
+        in said
+    )

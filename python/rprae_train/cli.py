@@ -149,6 +149,13 @@ def register_train(sub: Any) -> None:
         help="then N iterations that train a re-initialized action decoder alone on the frozen action encoder's "
         "latent (default the preset's, 0); with --resume, a finished run gets one",
     )
+    p.add_argument(
+        "--refit-noise",
+        type=float,
+        metavar="SIGMA",
+        help="standard deviation of the Gaussian noise added to each latent dimension during the decoder refit "
+        "(default the preset's, 0)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=_needs_training_tools(train_command))
 
@@ -172,6 +179,7 @@ def train_command(args: argparse.Namespace) -> int:
             "grad_clip",
             "unpaired",
             "decoder_refit",
+            "refit_noise",
         )
         if getattr(args, k) is not None
     }

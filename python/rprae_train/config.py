@@ -119,6 +119,10 @@ class TrainConfig:
     # arm from z while z is still forming and never reads it from the image; a fresh one on the finished z
     # does (docs/reproduction/README.md, "A decoder refitted on the finished z"). 0: the paper's training.
     decoder_refit: int = 0
+    # The standard deviation of Gaussian noise added to each of z's dimensions during the refit (0: none). The
+    # refit sees only the training recordings' z; a description with unseen words gives a z 0.4-1.0 away from its
+    # action's (training pairs: 0.05), where a decoder fitted to those points alone may act another movement.
+    refit_noise: float = 0.0
     checkpoint_every: int = 500
     threads: int = 1  # torch threads; folds run as parallel processes instead
 
@@ -128,6 +132,8 @@ class TrainConfig:
                 raise ValueError(f"{name} must be at least 1, got {getattr(self, name)}")
         if self.decoder_refit < 0:
             raise ValueError(f"decoder_refit must be 0 (none) or more iterations, got {self.decoder_refit}")
+        if not 0.0 <= self.refit_noise < float("inf"):
+            raise ValueError(f"refit_noise must be a finite number >= 0 (0: none), got {self.refit_noise!r}")
         if self.joint_from is not None and (self.joint_from < 0 or self.schedule != "alternate"):
             raise ValueError(
                 f"joint_from needs the alternate schedule and an iteration >= 0, got {self.joint_from!r} with "

@@ -186,6 +186,9 @@ class Trainer:
         batch = self.data.batch(self.sample())
         with torch.no_grad():
             z = self.model.action.encode(batch.joints, batch.image, batch.lengths)
+        if self.cfg.refit_noise:  # drawn from the saved sampler, so that a resumed refit is the same
+            noise = self.rng.standard_normal(tuple(z.shape), dtype=np.float32)
+            z = z + self.cfg.refit_noise * torch.from_numpy(noise).to(z.device)
         out = losses.decoding(self.model, z, batch, self.cfg.detach_stop)
         out["total"] = losses.total(out, self.cfg.loss_weights)
         assert self.opt_dec is not None
@@ -253,7 +256,8 @@ class Trainer:
         }
         # A run may be continued past its iteration count (nothing depends on it: the learning rate is constant),
         # and given a decoder refit or a longer one.
-        lengths = {"iterations": self.cfg.iterations, "decoder_refit": self.cfg.decoder_refit}
+        refit = {"decoder_refit": self.cfg.decoder_refit, "refit_noise": self.cfg.refit_noise}
+        lengths = {"iterations": self.cfg.iterations, **refit}
         extended = {**state, "train_config": {**state["train_config"], **lengths}}
         for key in checkpoint.Meta.RESUME:
             if extended[key] != mine[key]:
@@ -270,6 +274,11 @@ class Trainer:
             raise ValueError(
                 f"cannot resume: the checkpoint is in its decoder refit after {theirs} iterations of Algorithm 1, "
                 f"this run has {self.cfg.iterations}"
+            )
+        if iteration > theirs and state["train_config"]["refit_noise"] != self.cfg.refit_noise:
+            raise ValueError(
+                f"cannot resume: the checkpoint is in its decoder refit with refit_noise "
+                f"{state['train_config']['refit_noise']}, this run has {self.cfg.refit_noise}"
             )
         self.model.load_state_dict(state["model_state"])
         self.opt_ae.load_state_dict(state["optimizers"]["autoencoders"])
