@@ -133,6 +133,27 @@ def test_counts_below_one_are_refused(field):
         TrainConfig(**{field: 0})
 
 
+def test_the_train_command_warns_of_a_run_whose_retrofit_layer_collapsed_a_part_of_speech(
+    tmp_path, capsys, monkeypatch
+):
+    from rprae_rt import cli
+    from rprae_train.model import RPRAE
+
+    import fake_nao
+
+    root = fake_nao.write(tmp_path / "nao", patterns=(0, 1, 3, 2, 40))
+    emb = fake_nao.write_embeddings(tmp_path / "emb.txt")
+    args = ["train", "--data", str(root), "--fold", "3", "--preset", "tiny", "--embeddings", str(emb)]
+    args += ["--iterations", "1", "--quiet"]
+    monkeypatch.setattr(RPRAE, "collapsed_groups", lambda self, words: {})
+    assert cli.main([*args, "--out", str(tmp_path / "a")]) == 0
+    assert "warning" not in capsys.readouterr().err
+    monkeypatch.setattr(RPRAE, "collapsed_groups", lambda self, words: {"adjective": (0.93, 0.92)})
+    assert cli.main([*args, "--out", str(tmp_path / "b")]) == 0
+    err = capsys.readouterr().err
+    assert "warning:" in err and "maps the adjectives' groups onto one another (mean cosine 0.93 within" in err
+
+
 def test_the_train_command_refuses_counts_below_one(tmp_path, capsys):
     from rprae_rt import cli
 

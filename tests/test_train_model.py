@@ -220,3 +220,23 @@ class TestCrossed:
 
     def test_a_weight_on_the_command_line(self):
         assert LossWeights.parse("crossed=1") == LossWeights(crossed=1.0)
+
+
+def test_a_retrofit_layer_that_maps_the_colours_onto_one_point_is_found_and_prae_never_is(monkeypatch):
+    from rprae_train.synonyms import GROUPS, PARTS_OF_SPEECH, WORDS
+
+    m = model()
+    colors = [TOKENS.index(w) for g in PARTS_OF_SPEECH["adjective"] for w in GROUPS[g]]
+    rng = torch.Generator().manual_seed(0)
+    centres = {g: torch.randn(6, generator=rng) for g in GROUPS}
+    apart = torch.zeros(41, 6)
+    for g, words in GROUPS.items():
+        for w in words:
+            apart[TOKENS.index(w)] = centres[g] + 0.05 * torch.randn(6, generator=rng)
+    monkeypatch.setattr(m, "token_table", lambda noise=None: apart)
+    assert m.collapsed_groups(WORDS) == {}
+    table = apart.clone()
+    table[colors] = apart[colors[0]] + 0.01 * torch.randn(len(colors), 6, generator=rng)
+    monkeypatch.setattr(m, "token_table", lambda noise=None: table)
+    assert list(m.collapsed_groups(WORDS)) == ["adjective"]
+    assert model(retrofit=False).collapsed_groups(WORDS) == {}

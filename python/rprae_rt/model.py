@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from rprae_rt import _arrays, reading
+from rprae_rt import _arrays, reading, separation
 from rprae_rt._arrays import unit_rows
 from rprae_rt.bundle import GRAPHS, Bundle, read
 from rprae_rt.manifest import N_JOINTS
@@ -165,25 +165,11 @@ class Model:
         that maps the colours onto one point shows there, not in the means over all parts)."""
         pretrained = self._embed(self._trained)
         groups = [self.manifest.groups[w] for w in self._trained]
-        parts = np.array([self.manifest.part_of_speech(g) for g in groups])
-        same_group = np.equal.outer(groups, groups)
-        same_part = np.equal.outer(parts, parts)
-        within = same_group & ~np.eye(len(groups), dtype=bool)
-        pairs = {
-            "within a group": within,
-            "between groups, same part of speech": same_part & ~same_group,
-            "between parts of speech": ~same_part,
+        parts = [self.manifest.part_of_speech(g) for g in groups]
+        return {
+            space: separation.separation(vectors, groups, parts)
+            for space, vectors in (("pre-trained", pretrained), ("retrofitted", self._retrofit(pretrained)))
         }
-        for part in dict.fromkeys(parts):
-            of_part = np.logical_and.outer(parts == part, parts == part)
-            pairs[f"{part}s: within a group"] = of_part & within
-            pairs[f"{part}s: between groups"] = of_part & ~same_group
-        out = {}
-        for space, vectors in (("pre-trained", pretrained), ("retrofitted", self._retrofit(pretrained))):
-            unit = unit_rows(vectors - vectors.mean(axis=0))
-            cos = unit @ unit.T
-            out[space] = {name: float(cos[mask].mean()) for name, mask in pairs.items()}
-        return out
 
     def _ground(self, words: list[str], embedded: np.ndarray) -> tuple[Grounding, ...]:
         sims = unit_rows(embedded - self._centre) @ self._trained_unit.T

@@ -193,7 +193,25 @@ def train_command(args: argparse.Namespace) -> int:
     run = train.Run(args.model, preset, args.fold, args.seed, emb, "all" if args.all_actions else "train", args.device)
     ckpt = train.train(run, nao.load(args.data), Path(args.out), resume=args.resume, progress=not args.quiet)
     print(f"checkpoint: {ckpt}")
+    _warn_if_collapsed(ckpt)
     return 0
+
+
+def _warn_if_collapsed(ckpt: Path) -> None:
+    """Say so when the retrofit layer put a part of speech's trained groups on one point (a failed run)."""
+    from rprae_train import checkpoint
+    from rprae_train.folds import Fold
+    from rprae_train.synonyms import WORDS
+
+    model, meta = checkpoint.load_model(ckpt)
+    trained = [w for w in WORDS if w not in Fold(meta.fold).unseen]
+    for part, (within, between) in model.collapsed_groups(trained).items():
+        print(
+            f"warning: {ckpt}: the retrofit layer maps the {part}s' groups onto one another (mean cosine "
+            f"{within:.2f} within a group, {between:.2f} between): this run collapsed and will confuse its "
+            f"{part}s (Experiment 1 about a third for colours); train it with another seed",
+            file=sys.stderr,
+        )
 
 
 def register_evaluate(sub: Any) -> None:

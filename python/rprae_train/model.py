@@ -20,11 +20,14 @@ Shapes: B batch, T steps, E embedding dimension, U units, Z latent.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 import torch
 from torch import nn
 
+from rprae_rt import separation
 from rprae_train.config import ModelConfig
-from rprae_train.synonyms import BOS_EOS, TOKENS
+from rprae_train.synonyms import BOS_EOS, PARTS_OF_SPEECH, TOKENS, group_of
 
 BOS_EOS_ID = TOKENS.index(BOS_EOS)
 DESCRIPTION_LENGTH = 5  # <BOS> verb adjective adverb <EOS>
@@ -190,6 +193,20 @@ class RPRAE(nn.Module):
         """(41, E) embeddings of the tokens as the description RAE sees them; `noise` (41, E) is
         added to the pre-trained vectors first (training only, rprae_train.noise)."""
         return self.embed(self.token_vectors if noise is None else self.token_vectors + noise)
+
+    def collapsed_groups(self, words: Iterable[str]) -> dict[str, tuple[float, float]]:
+        """The parts of speech whose groups, among `words` (the trained ones), the retrofit layer maps less than
+        `separation.COLLAPSE_MARGIN` further apart within than between, by mean cosine: part -> (within,
+        between); {} for PRAE, whose words are the pre-trained vectors."""
+        if self.retrofit is None:
+            return {}
+        words = list(words)
+        part_of = {g: p for p, groups in PARTS_OF_SPEECH.items() for g in groups}
+        with torch.no_grad():
+            table = self.token_table().detach().cpu().numpy()
+        groups = [group_of(w) for w in words]
+        measured = separation.separation(table[[TOKENS.index(w) for w in words]], groups, [part_of[g] for g in groups])
+        return separation.collapsed(measured)
 
     def encode_description(self, words: torch.Tensor, table: torch.Tensor | None = None) -> torch.Tensor:
         """words (B, 3) token ids -> z_dsc (B, Z)."""

@@ -1,0 +1,50 @@
+"""How far apart synonym groups lie in a word space: the mean cosine of two words of one group against that of
+two groups of one part of speech. A retrofit layer that maps the colours onto one point shows here
+(Experiment 1 then falls to about a third), and in no mean over all parts of speech."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from rprae_rt._arrays import unit_rows
+
+# A part of speech whose groups are less than this much further apart within than between has collapsed: the
+# bundles that act right are 0.6-1.0 apart, the collapsed ones 0.0 (docs/reproduction/README.md).
+COLLAPSE_MARGIN = 0.15
+
+
+def separation(vectors: np.ndarray, groups: Sequence[str], parts: Sequence[str]) -> dict[str, float]:
+    """(N, E) vectors of N words, each word's group and part of speech -> the mean cosine (the words' mean
+    removed) within a group, between groups of one part of speech and between parts of speech, then the first
+    two for each part of speech alone ("verbs: within a group", "verbs: between groups", ...)."""
+    if len(vectors) != len(groups) or len(groups) != len(parts):
+        raise ValueError(f"{len(vectors)} vectors for {len(groups)} groups and {len(parts)} parts of speech")
+    g, p = np.asarray(groups), np.asarray(parts)
+    same_group, same_part = np.equal.outer(g, g), np.equal.outer(p, p)
+    within = same_group & ~np.eye(len(g), dtype=bool)
+    pairs = {
+        "within a group": within,
+        "between groups, same part of speech": same_part & ~same_group,
+        "between parts of speech": ~same_part,
+    }
+    for part in dict.fromkeys(parts):
+        of_part = np.logical_and.outer(p == part, p == part)
+        pairs[f"{part}s: within a group"] = of_part & within
+        pairs[f"{part}s: between groups"] = of_part & ~same_group
+    unit = unit_rows(vectors - vectors.mean(axis=0))
+    cos = unit @ unit.T
+    return {name: float(cos[mask].mean()) for name, mask in pairs.items()}
+
+
+def collapsed(measured: dict[str, float]) -> dict[str, tuple[float, float]]:
+    """The parts of speech of a `separation` whose groups are less than COLLAPSE_MARGIN further apart within
+    than between: part -> (within, between)."""
+    parts = [k.split("s: within")[0] for k in measured if k.endswith("s: within a group")]
+    out = {}
+    for part in parts:
+        within, between = measured[f"{part}s: within a group"], measured[f"{part}s: between groups"]
+        if not within > between + COLLAPSE_MARGIN:
+            out[part] = (within, between)
+    return out

@@ -1,0 +1,37 @@
+"""rprae_rt.separation: groups kept apart, a part of speech whose groups collapsed, bad shapes."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rprae_rt import separation
+
+GROUPS = ["push", "push", "pull", "pull", "red", "red", "green", "green"]
+PARTS = ["verb"] * 4 + ["adjective"] * 4
+
+
+def vectors(collapse_colors: bool) -> np.ndarray:
+    rng = np.random.default_rng(0)
+    centres = {g: rng.normal(size=16) for g in dict.fromkeys(GROUPS)}
+    if collapse_colors:
+        centres["green"] = centres["red"]
+    return np.stack([centres[g] + 0.05 * rng.normal(size=16) for g in GROUPS])
+
+
+def test_groups_kept_apart_have_not_collapsed():
+    measured = separation.separation(vectors(False), GROUPS, PARTS)
+    assert measured["within a group"] > 0.9 and measured["adjectives: between groups"] < 0.5
+    assert separation.collapsed(measured) == {}
+
+
+def test_a_part_of_speech_whose_groups_lie_on_one_point_is_named_with_its_cosines():
+    found = separation.collapsed(separation.separation(vectors(True), GROUPS, PARTS))
+    assert list(found) == ["adjective"]
+    within, between = found["adjective"]
+    assert within > 0.9 and between > within - separation.COLLAPSE_MARGIN
+
+
+def test_one_group_and_part_per_vector():
+    with pytest.raises(ValueError, match="8 vectors for 7 groups and 8 parts of speech"):
+        separation.separation(vectors(False), GROUPS[:7], PARTS)
