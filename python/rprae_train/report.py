@@ -354,14 +354,13 @@ def _stop_and_clip(ctx: Context) -> str:
             "(`TrainConfig.grad_clip`);"
         )
     if t.decoder_refit:
+        noise = (
+            f" with Gaussian noise of standard deviation {t.refit_noise:g} on each dimension" if t.refit_noise else ""
+        )
         parts.append(
             f" after Algorithm 1's {t.iterations:,} iterations the action decoder is re-initialized and trained "
-            f"alone for {t.decoder_refit:,} more on the frozen action encoder's latent"
-            + (
-                f" with Gaussian noise of standard deviation {t.refit_noise:g} added to each dimension"
-                * (t.refit_noise > 0)
-            )
-            + " (`TrainConfig.decoder_refit`; not the paper's);"
+            f"alone for {t.decoder_refit:,} more on the frozen action encoder's latent{noise} "
+            "(`TrainConfig.decoder_refit`; not the paper's);"
         )
     return "".join(parts)
 

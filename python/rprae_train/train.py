@@ -255,7 +255,7 @@ class Trainer:
             "train_config": TrainConfig.from_dict(state["train_config"]).to_dict(),
         }
         # A run may be continued past its iteration count (nothing depends on it: the learning rate is constant),
-        # and given a decoder refit or a longer one.
+        # and given a decoder refit, a longer one or one with another noise (checked below once inside it).
         refit = {"decoder_refit": self.cfg.decoder_refit, "refit_noise": self.cfg.refit_noise}
         lengths = {"iterations": self.cfg.iterations, **refit}
         extended = {**state, "train_config": {**state["train_config"], **lengths}}
