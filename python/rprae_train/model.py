@@ -27,7 +27,7 @@ from torch import nn
 
 from rprae_rt import separation
 from rprae_train.config import ModelConfig
-from rprae_train.synonyms import BOS_EOS, PARTS_OF_SPEECH, TOKENS, group_of
+from rprae_train.synonyms import BOS_EOS, TOKENS, group_of, part_of_speech
 
 BOS_EOS_ID = TOKENS.index(BOS_EOS)
 DESCRIPTION_LENGTH = 5  # <BOS> verb adjective adverb <EOS>
@@ -201,11 +201,12 @@ class RPRAE(nn.Module):
         if self.retrofit is None:
             return {}
         words = list(words)
-        part_of = {g: p for p, groups in PARTS_OF_SPEECH.items() for g in groups}
         with torch.no_grad():
-            table = self.token_table().detach().cpu().numpy()
+            table = self.token_table().cpu().numpy()
         groups = [group_of(w) for w in words]
-        measured = separation.separation(table[[TOKENS.index(w) for w in words]], groups, [part_of[g] for g in groups])
+        measured = separation.separation(
+            table[[TOKENS.index(w) for w in words]], groups, [part_of_speech(g) for g in groups]
+        )
         return separation.collapsed(measured)
 
     def encode_description(self, words: torch.Tensor, table: torch.Tensor | None = None) -> torch.Tensor:

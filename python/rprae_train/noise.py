@@ -20,9 +20,7 @@ from dataclasses import dataclass
 import torch
 
 from rprae_train.folds import Fold
-from rprae_train.synonyms import BOS_EOS, PARTS_OF_SPEECH, TOKENS, group_of
-
-_PART_OF_SPEECH = {g: p for p, groups in PARTS_OF_SPEECH.items() for g in groups}
+from rprae_train.synonyms import BOS_EOS, PARTS_OF_SPEECH, TOKENS, group_of, part_of_speech
 
 
 @dataclass(frozen=True)
@@ -41,7 +39,7 @@ class RetrofitNoise:
         trained = [i for i, t in enumerate(TOKENS) if t != BOS_EOS and t not in fold.unseen]
         scale = torch.zeros(len(TOKENS), 1, dtype=torch.float64)
         for i in trained:
-            if _PART_OF_SPEECH[group_of(TOKENS[i])] not in parts:
+            if part_of_speech(group_of(TOKENS[i])) not in parts:
                 continue
             others = [j for j in trained if _rival(TOKENS[i], TOKENS[j])]
             scale[i] = fraction * torch.cdist(v[i : i + 1], v[others]).min() / v.shape[1] ** 0.5
@@ -63,4 +61,4 @@ class RetrofitNoise:
 def _rival(word: str, other: str) -> bool:
     """Another group of the same part of speech."""
     g, h = group_of(word), group_of(other)
-    return g != h and _PART_OF_SPEECH[g] == _PART_OF_SPEECH[h]
+    return g != h and part_of_speech(g) == part_of_speech(h)

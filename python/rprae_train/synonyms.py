@@ -40,6 +40,7 @@ N_SETS = 5
 WORDS: tuple[str, ...] = tuple(w for g in GROUPS.values() for w in g)
 TOKENS: tuple[str, ...] = WORDS + (BOS_EOS,)
 _GROUP_OF = {w: g for g, ws in GROUPS.items() for w in ws}
+_PART_OF_SPEECH = {g: p for p, groups in PARTS_OF_SPEECH.items() for g in groups}
 
 
 def word_set(k: int) -> frozenset[str]:
@@ -55,3 +56,11 @@ def group_of(word: str) -> str:
         return _GROUP_OF[word]
     except KeyError:
         raise ValueError(f"{word!r} is not in the vocabulary (Table I)") from None
+
+
+def part_of_speech(group: str) -> str:
+    """The part of speech of a synonym group, e.g. 'push' -> 'verb'."""
+    try:
+        return _PART_OF_SPEECH[group]
+    except KeyError:
+        raise ValueError(f"{group!r} is not a synonym group of Table I") from None

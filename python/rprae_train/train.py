@@ -256,8 +256,11 @@ class Trainer:
         }
         # A run may be continued past its iteration count (nothing depends on it: the learning rate is constant),
         # and given a decoder refit, a longer one or one with another noise (checked below once inside it).
-        refit = {"decoder_refit": self.cfg.decoder_refit, "refit_noise": self.cfg.refit_noise}
-        lengths = {"iterations": self.cfg.iterations, **refit}
+        lengths = {
+            "iterations": self.cfg.iterations,
+            "decoder_refit": self.cfg.decoder_refit,
+            "refit_noise": self.cfg.refit_noise,
+        }
         extended = {**state, "train_config": {**state["train_config"], **lengths}}
         for key in checkpoint.Meta.RESUME:
             if extended[key] != mine[key]:
