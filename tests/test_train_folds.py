@@ -46,6 +46,15 @@ def test_descriptions_by_unseen_words():
     assert by_count[3] == [("tug", "cream", "swiftly")]
 
 
+def test_a_folds_trained_words_are_the_vocabulary_without_its_word_set_in_vocabulary_order():
+    from rprae_train.synonyms import WORDS
+
+    for fold in folds.FOLDS:
+        assert len(fold.trained_words) == 32 and set(fold.trained_words) == set(WORDS) - word_set(fold.k)
+        assert list(fold.trained_words) == sorted(fold.trained_words, key=WORDS.index)
+    assert folds.Fold(0).trained_words == WORDS
+
+
 def test_fold_range():
     with pytest.raises(ValueError, match="1..5, got 6"):
         folds.Fold(6)

@@ -128,6 +128,30 @@ def test_the_report_names_runs_trained_on_different_tables_of_the_same_embedding
     assert f"  - `ffffffffffffffff…`: {other}" in text
 
 
+def test_the_report_names_the_runs_whose_retrofit_layer_collapsed(reproduction, tmp_path):
+    from rprae_train import report, results
+    from rprae_train.plan import Settings, plan
+
+    runs = plan(["glove-6b-50d"], [4], "glove-6b-50d")
+    done = {
+        r.name: results.check(json.loads((reproduction / "runs" / r.name / "evaluation.json").read_text()), r.name)
+        for r in runs
+    }
+    assert all(done[r.name]["collapsed"] == {} for r in runs if r.model == "prae")  # it has no retrofit layer
+    rprae = [r.name for r in runs if r.model == "rprae"]
+    for name in rprae:  # the tiny runs are barely trained: their groups lie on one point
+        assert {"adjective", "adverb"} <= set(done[name]["collapsed"])
+        done[name] = json.loads(json.dumps(done[name])) | {"collapsed": {}}
+    distances = {"same pattern": 1.0, "other speed": 2.0, "other": 3.0}
+    context = report.Context(Settings(tmp_path, tmp_path, "tiny"), runs, done, {}, 2, 60.0, distances)
+    assert f"of the {len(rprae)} rPRAE runs measured: none." in report.render(context)
+    done[rprae[0]]["collapsed"] = {"adjective": [0.98, 0.97]}
+    assert f"**{rprae[0]}** (adjectives 0.98 within, 0.97 between)" in report.render(context)
+    for d in done.values():
+        del d["collapsed"]  # as evaluations written before the field
+    assert "Collapsed retrofit layers: not measured" in report.render(context)
+
+
 def test_an_evaluation_without_a_field_the_report_reads_is_refused():
     from rprae_train import results
 

@@ -201,11 +201,9 @@ def _warn_if_collapsed(ckpt: Path) -> None:
     """Say so when the retrofit layer put a part of speech's trained groups on one point (a failed run)."""
     from rprae_train import checkpoint
     from rprae_train.folds import Fold
-    from rprae_train.synonyms import WORDS
 
     model, meta = checkpoint.load_model(ckpt)
-    trained = [w for w in WORDS if w not in Fold(meta.fold).unseen]
-    for part, (within, between) in model.collapsed_groups(trained).items():
+    for part, (within, between) in model.collapsed_groups(Fold(meta.fold).trained_words).items():
         print(
             f"warning: {ckpt}: the retrofit layer maps the {part}s' groups onto one another (mean cosine "
             f"{within:.2f} within a group, {between:.2f} between): this run collapsed and will confuse its "

@@ -23,7 +23,8 @@ from typing import Any
 import numpy as np
 
 from rprae_rt._arrays import unit_rows
-from rprae_train.synonyms import N_SETS, WORDS, group_of, word_set
+from rprae_train.folds import Fold
+from rprae_train.synonyms import N_SETS, WORDS, group_of
 
 C = 10.0  # the logistic regression's inverse regularisation; on MiniLM, C in 1..100 moves a count by at most 4 words
 
@@ -60,8 +61,8 @@ def held_out(vecs: Mapping[str, np.ndarray]) -> Score:
     """Every fold's unseen words against its seen ones, summed over the five folds."""
     scores = []
     for k in range(1, N_SETS + 1):
-        unseen = word_set(k)
-        scores.append(score(vecs, [w for w in WORDS if w not in unseen], {w: group_of(w) for w in sorted(unseen)}))
+        fold = Fold(k)
+        scores.append(score(vecs, fold.trained_words, {w: group_of(w) for w in sorted(fold.unseen)}))
     return Score(*(sum(getattr(s, f) for s in scores) for f in ("nearest", "linear", "words", "without_vector")))
 
 

@@ -262,16 +262,21 @@ def checkpoint_report(path: str | os.PathLike[str], sequences: list[Recording]) 
 
     model, meta = checkpoint.load_model(path)
     fold = Fold(meta.fold)
-    return {"run": meta.run_record(), **report(ModelAgent(model), sequences, fold), "grounding": grounding(model, fold)}
+    return {
+        "run": meta.run_record(),
+        **report(ModelAgent(model), sequences, fold),
+        "grounding": grounding(model, fold),
+        "collapsed": {part: list(c) for part, c in model.collapsed_groups(fold.trained_words).items()},
+    }
 
 
 def grounding(model: RPRAE, fold: Fold) -> list[Grounding]:
     """Each held-out word's nearest trained word and cosine, pre-trained and as the description RAE sees it."""
     import torch
 
-    from rprae_train.synonyms import TOKENS, WORDS, group_of
+    from rprae_train.synonyms import TOKENS, group_of
 
-    trained = [w for w in WORDS if w not in fold.unseen]
+    trained = fold.trained_words
     with torch.no_grad():
         tables = {"pretrained": model.token_vectors.numpy(), "retrofitted": model.token_table().numpy()}
 

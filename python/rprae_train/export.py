@@ -258,7 +258,7 @@ def export_bundle(
         bos_eos=emb.bos_eos().astype(float).tolist(),
         tokens=list(TOKENS),
         bos_eos_token=BOS_EOS,
-        trained_words=[w for w in WORDS if w not in Fold(meta.fold).unseen],
+        trained_words=list(Fold(meta.fold).trained_words),
         groups={w: group_of(w) for w in WORDS},
         parts_of_speech={pos: list(groups) for pos, groups in PARTS_OF_SPEECH.items()},
         colors=list(COLORS),

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from typing import Literal
 
 from rprae_rt.nao import Recording
-from rprae_train.synonyms import GROUPS, N_SETS, word_set
+from rprae_train.synonyms import GROUPS, N_SETS, WORDS, word_set
 
 Description = tuple[str, str, str]
 
@@ -41,6 +41,11 @@ class Fold:
     @property
     def unseen(self) -> frozenset[str]:
         return word_set(self.k) if self.k else frozenset()
+
+    @property
+    def trained_words(self) -> tuple[str, ...]:
+        """Every word but the unseen ones, in vocabulary order."""
+        return tuple(w for w in WORDS if w not in self.unseen)
 
     def words(self, group: str, *, seen: bool | None = None) -> tuple[str, ...]:
         """The words of a synonym group: all, only the seen or only the unseen ones."""

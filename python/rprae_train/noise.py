@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import torch
 
 from rprae_train.folds import Fold
-from rprae_train.synonyms import BOS_EOS, PARTS_OF_SPEECH, TOKENS, group_of, part_of_speech
+from rprae_train.synonyms import PARTS_OF_SPEECH, TOKENS, group_of, part_of_speech
 
 
 @dataclass(frozen=True)
@@ -36,7 +36,7 @@ class RetrofitNoise:
         and only words of `parts` (verb, adjective, adverb) get it."""
         v = vectors.double()
         parts = set(parts)
-        trained = [i for i, t in enumerate(TOKENS) if t != BOS_EOS and t not in fold.unseen]
+        trained = [TOKENS.index(w) for w in fold.trained_words]
         scale = torch.zeros(len(TOKENS), 1, dtype=torch.float64)
         for i in trained:
             if part_of_speech(group_of(TOKENS[i])) not in parts:

@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from rprae_rt.separation import COLLAPSE_MARGIN
 from rprae_train import paper
 from rprae_train.plan import Backend, RunSpec, Settings, other_schedule
 from rprae_train.results import N_UNSEEN, RunResult
@@ -188,6 +189,32 @@ def _embeddings_lines(ctx: Context) -> str:
     return "\n".join(lines)
 
 
+def _collapsed_line(ctx: Context) -> str:
+    """The rPRAE runs whose retrofit layer put a part of speech's groups on one point (Experiment 1 then about a
+    third): they stay in every mean, and the reader should know which."""
+    rprae = [r.name for r in ctx.runs if r.model == "rprae" and r.name in ctx.results]
+    have = [name for name in rprae if "collapsed" in ctx.results[name]]
+    if not have:
+        return "- Collapsed retrofit layers: not measured (no rPRAE evaluation here records it)."
+    flagged = {name: ctx.results[name]["collapsed"] for name in have if ctx.results[name]["collapsed"]}
+    line = (
+        f"- Collapsed retrofit layers (a part of speech's groups less than {COLLAPSE_MARGIN} further apart within "
+        f"than between by mean cosine), of the {len(have)} rPRAE runs measured"
+        + (f" ({len(rprae) - len(have)} more evaluated before rprae recorded it)" if len(have) < len(rprae) else "")
+        + ": "
+    )
+    if not flagged:
+        return line + "none."
+    return (
+        line
+        + "; ".join(
+            f"**{name}** ({', '.join(f'{part}s {w:.2f} within, {b:.2f} between' for part, (w, b) in c.items())})"
+            for name, c in flagged.items()
+        )
+        + ", in every mean below as trained."
+    )
+
+
 def _header(ctx: Context) -> str:
     from rprae_train import config
 
@@ -212,6 +239,7 @@ def _header(ctx: Context) -> str:
             "min (a resumed reproduction counts only its own part).",
             "- Embeddings:",
             _embeddings_lines(ctx),
+            _collapsed_line(ctx),
             f"- Every cell is the mean ± sample standard deviation over the runs of its model: {_over(ctx)}.",
         ]
     )

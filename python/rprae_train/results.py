@@ -75,6 +75,7 @@ class CheckpointEvaluation(Evaluation):
 
     run: dict[str, Any]  # checkpoint.Meta.run_record()
     grounding: list[Grounding]
+    collapsed: dict[str, list[float]]  # RPRAE.collapsed_groups of the trained words: part -> [within, between]
 
 
 class RunResult(CheckpointEvaluation):
@@ -86,7 +87,7 @@ class RunResult(CheckpointEvaluation):
 
 
 # Fields added after evaluations were first committed: a report shows them where its runs have them.
-OPTIONAL = ("test_by_pattern",)
+OPTIONAL = ("test_by_pattern", "collapsed")
 
 
 def check(d: Any, source: str) -> RunResult:
