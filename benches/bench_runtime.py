@@ -132,7 +132,7 @@ def time_outside_words(bundle: str, n: int) -> list[float]:
     out = []
     for w in words:
         t = time.perf_counter()
-        timed.act(f"push red {w}")
+        timed.act(f"push red {w}", strict=False)  # timed, not judged: a weakly grounded word acts too
         out.append(time.perf_counter() - t)
     return out
 

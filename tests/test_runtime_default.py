@@ -18,7 +18,12 @@ def test_the_default_bundle_ships_checked_and_small():
     b = bundle_files.read(rprae_rt.DEFAULT_BUNDLE)  # every sha256 checked
     assert sum(f.stat().st_size for f in b.path.iterdir()) <= 30_000_000  # the word encoder is 23 MB of it
     training = b.manifest.training
-    assert (training["fold"], training["actions"], training["preset"], training["model"]) == (0, "all", "cpu", "rprae")
+    assert (training["fold"], training["actions"], training["preset"], training["model"]) == (
+        0,
+        "all",
+        "cpu-refit",
+        "rprae",
+    )
     assert sorted(b.manifest.trained_words) == sorted(w for w in b.manifest.groups)  # every word trained on
 
 
@@ -62,8 +67,8 @@ def test_a_weakly_grounded_word_is_refused_with_its_best_guesses_unless_not_stri
 def test_a_word_that_reads_as_a_part_of_speech_already_given_is_refused_naming_how_each_word_read():
     with pytest.raises(
         ValueError,
-        match=r"gives 2 words for the adjective \('nudge' and 'red'\).* 'nudge' -> adjective red "
-        r"\(nearest trained word 'coral', similarity 0\.[5-9]",
+        match=r"gives 2 words for the adverb \('nudge' and 'gently'\).* 'nudge' -> adverb slowly "
+        r"\(nearest trained word 'tardily', similarity 0\.[5-9]",
     ):
         rprae_rt.act("nudge red gently", scene=("red", "green"))
 

@@ -154,6 +154,38 @@ def test_the_train_command_warns_of_a_run_whose_retrofit_layer_collapsed_a_part_
     assert "warning:" in err and "maps the adjectives' groups onto one another (mean cosine 0.93 within" in err
 
 
+def test_a_run_asked_to_stop_if_collapsed_stops_there_with_its_checkpoint_and_resumes_regardless(
+    tmp_path, capsys, monkeypatch
+):
+    import torch
+
+    from rprae_rt import cli
+    from rprae_train.model import RPRAE
+
+    import fake_nao
+
+    root = fake_nao.write(tmp_path / "nao", patterns=(0, 1, 3, 2, 40))
+    emb = fake_nao.write_embeddings(tmp_path / "emb.txt")
+    args = ["train", "--data", str(root), "--fold", "3", "--preset", "tiny", "--embeddings", str(emb)]
+    args += ["--iterations", "4", "--quiet", "--stop-if-collapsed", "3"]
+
+    def iteration(out):
+        return torch.load(out / "checkpoint.pt", weights_only=True)["iteration"]
+
+    monkeypatch.setattr(RPRAE, "collapsed_groups", lambda self, words: {})
+    assert cli.main([*args, "--out", str(tmp_path / "kept")]) == 0 and iteration(tmp_path / "kept") == 4
+    capsys.readouterr()
+    monkeypatch.setattr(RPRAE, "collapsed_groups", lambda self, words: {"adjective": (0.93, 0.92)})
+    out = tmp_path / "stopped"
+    assert cli.main([*args, "--out", str(out)]) == 3
+    err = capsys.readouterr().err
+    assert "at iteration 3 the retrofit layer maps the adjectives' groups onto one another (0.93 within" in err
+    assert iteration(out) == 3 and len((out / "log.jsonl").read_text().splitlines()) == 3
+    assert cli.main([*args, "--out", str(out), "--resume"]) == 0 and iteration(out) == 4
+    assert cli.main([*args[:-1], "5", "--out", str(tmp_path / "late")]) == 2
+    assert "stop_if_collapsed must be an iteration 1..4 of this run, got 5" in capsys.readouterr().err
+
+
 def test_the_train_command_refuses_counts_below_one(tmp_path, capsys):
     from rprae_rt import cli
 

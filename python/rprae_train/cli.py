@@ -156,6 +156,13 @@ def register_train(sub: Any) -> None:
         help="standard deviation of the Gaussian noise added to each latent dimension during the decoder refit "
         "(default the preset's, 0)",
     )
+    p.add_argument(
+        "--stop-if-collapsed",
+        type=positive,
+        metavar="N",
+        help="stop at iteration N (exit status 3) if the retrofit layer has put a part of speech's groups on one "
+        "point by then, as a failed run does from its start (6000 on the NAO data: README, Training)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=_needs_training_tools(train_command))
 
@@ -191,7 +198,18 @@ def train_command(args: argparse.Namespace) -> int:
         overrides["detach_stop"] = args.stop_gradient == "detached"
     preset = config.preset(args.preset, model=args.model, embed_dim=emb.dim, **overrides)
     run = train.Run(args.model, preset, args.fold, args.seed, emb, "all" if args.all_actions else "train", args.device)
-    ckpt = train.train(run, nao.load(args.data), Path(args.out), resume=args.resume, progress=not args.quiet)
+    try:
+        ckpt = train.train(
+            run,
+            nao.load(args.data),
+            Path(args.out),
+            resume=args.resume,
+            progress=not args.quiet,
+            stop_if_collapsed=args.stop_if_collapsed,
+        )
+    except train.CollapsedRun as e:
+        print(f"rprae: {e}", file=sys.stderr)
+        return 3
     print(f"checkpoint: {ckpt}")
     _warn_if_collapsed(ckpt)
     return 0

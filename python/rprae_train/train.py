@@ -300,18 +300,36 @@ def _plain(state: Mapping[str, Any]) -> dict[str, Any]:
     return plain
 
 
-def train(run: Run, sequences: list[Recording], out: Path, *, resume: bool = False, progress: bool = True) -> Path:
+class CollapsedRun(RuntimeError):
+    """`train(..., stop_if_collapsed=N)` found the retrofit layer collapsed at iteration N (its checkpoint kept)."""
+
+
+def train(
+    run: Run,
+    sequences: list[Recording],
+    out: Path,
+    *,
+    resume: bool = False,
+    progress: bool = True,
+    stop_if_collapsed: int | None = None,
+) -> Path:
     """Train to the preset's iteration count (and its decoder refit); returns the checkpoint path (out/checkpoint.pt).
 
     out/log.jsonl gets one line per iteration (retrofit-only iterations have no
     action and stop losses: they are not computed; the refit's only those); a checkpoint is written every
     `checkpoint_every` iterations and at the end. With `resume`, an existing
     checkpoint is continued (the log is cut back to it). One process at a time trains a folder (`exclusive`).
+    With `stop_if_collapsed` N, a run whose retrofit layer has collapsed a part of speech at iteration N
+    (RPRAE.collapsed_groups) stops there with CollapsedRun, its checkpoint at N written: such a run does not
+    recover (docs/reproduction/README.md), and a new seed costs less than the rest of it.
     """
+    total = run.preset.train.total_iterations
+    if stop_if_collapsed is not None and not 0 < stop_if_collapsed <= total:
+        raise ValueError(f"stop_if_collapsed must be an iteration 1..{total} of this run, got {stop_if_collapsed}")
     trainer = Trainer(run, sequences)
     out.mkdir(parents=True, exist_ok=True)
     with exclusive(out / LOCK):
-        return _train(trainer, run, out, resume, progress)
+        return _train(trainer, run, out, resume, progress, stop_if_collapsed)
 
 
 LOCK = "train.lock"
@@ -336,7 +354,7 @@ def exclusive(path: Path) -> Iterator[None]:
         yield
 
 
-def _train(trainer: Trainer, run: Run, out: Path, resume: bool, progress: bool) -> Path:
+def _train(trainer: Trainer, run: Run, out: Path, resume: bool, progress: bool, stop_if_collapsed: int | None) -> Path:
     from tqdm import tqdm
 
     ckpt, log = out / "checkpoint.pt", out / "log.jsonl"
@@ -371,10 +389,21 @@ def _train(trainer: Trainer, run: Run, out: Path, resume: bool, progress: bool) 
                 act=f"{shown.get('action', nan):.4f}",
                 bind=f"{shown.get('binding', nan):.3f}",
             )
-            if trainer.iteration % trainer.cfg.checkpoint_every == 0 or trainer.iteration == total:
+            check = trainer.iteration == stop_if_collapsed
+            if trainer.iteration % trainer.cfg.checkpoint_every == 0 or trainer.iteration == total or check:
                 f.flush()
                 os.fsync(f.fileno())
                 checkpoint.save(ckpt, trainer.state())
+            if check and (collapsed := trainer.model.collapsed_groups(Fold(run.fold).trained_words)):
+                bar.close()
+                raise CollapsedRun(
+                    f"{ckpt}: at iteration {trainer.iteration} the retrofit layer maps the "
+                    + ", ".join(
+                        f"{p}s' groups onto one another ({w:.2f} within, {b:.2f} between)"
+                        for p, (w, b) in collapsed.items()
+                    )
+                    + ": stopped (--stop-if-collapsed); train with another seed, or resume to train it on regardless"
+                )
     bar.close()
     return ckpt
 
