@@ -266,8 +266,13 @@ def checkpoint_report(path: str | os.PathLike[str], sequences: list[Recording]) 
         "run": meta.run_record(),
         **report(ModelAgent(model), sequences, fold),
         "grounding": grounding(model, fold),
-        "collapsed": {part: list(c) for part, c in model.collapsed_groups(fold.trained_words).items()},
+        "collapsed": collapsed(model, fold),
     }
+
+
+def collapsed(model: RPRAE, fold: Fold) -> dict[str, list[float]]:
+    """The evaluation's `collapsed`: RPRAE.collapsed_groups of the fold's trained words, as JSON keeps it."""
+    return {part: list(c) for part, c in model.collapsed_groups(fold.trained_words).items()}
 
 
 def grounding(model: RPRAE, fold: Fold) -> list[Grounding]:

@@ -194,20 +194,21 @@ class RPRAE(nn.Module):
         added to the pre-trained vectors first (training only, rprae_train.noise)."""
         return self.embed(self.token_vectors if noise is None else self.token_vectors + noise)
 
-    def collapsed_groups(self, words: Iterable[str]) -> dict[str, tuple[float, float]]:
-        """The parts of speech whose groups, among `words` (the trained ones), the retrofit layer maps less than
-        `separation.COLLAPSE_MARGIN` further apart within than between, by mean cosine: part -> (within,
-        between); {} for PRAE, whose words are the pre-trained vectors."""
-        if self.retrofit is None:
-            return {}
+    def separation(self, words: Iterable[str]) -> dict[str, float]:
+        """`separation.separation` of `words` as the description RAE sees them (retrofitted for rPRAE)."""
         words = list(words)
         with torch.no_grad():
             table = self.token_table().cpu().numpy()
         groups = [group_of(w) for w in words]
-        measured = separation.separation(
+        return separation.separation(
             table[[TOKENS.index(w) for w in words]], groups, [part_of_speech(g) for g in groups]
         )
-        return separation.collapsed(measured)
+
+    def collapsed_groups(self, words: Iterable[str]) -> dict[str, tuple[float, float]]:
+        """The parts of speech whose groups, among `words` (the trained ones), the retrofit layer maps less than
+        `separation.COLLAPSE_MARGIN` further apart within than between, by mean cosine: part -> (within,
+        between); {} for PRAE, whose words are the pre-trained vectors."""
+        return {} if self.retrofit is None else separation.collapsed(self.separation(words))
 
     def encode_description(self, words: torch.Tensor, table: torch.Tensor | None = None) -> torch.Tensor:
         """words (B, 3) token ids -> z_dsc (B, Z)."""

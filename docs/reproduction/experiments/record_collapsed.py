@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 
 from rprae_rt._files import write_text
-from rprae_train import checkpoint
+from rprae_train import checkpoint, evaluate
 from rprae_train.folds import Fold
 
 
@@ -28,7 +28,7 @@ def main() -> None:
             collapsed = {}
         elif ckpt.is_file():
             model, meta = checkpoint.load_model(ckpt)
-            collapsed = {part: list(c) for part, c in model.collapsed_groups(Fold(meta.fold).trained_words).items()}
+            collapsed = evaluate.collapsed(model, Fold(meta.fold))
         else:
             print(f"{path}: no checkpoint, left unmeasured")
             continue

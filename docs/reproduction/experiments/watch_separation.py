@@ -4,7 +4,7 @@
 
 Polls each RUN_DIR/checkpoint.pt every 30 s; for each new iteration prints, per part of speech, the mean
 cosine within / between its groups of the fold's trained words as the description RAE sees them
-(`rprae_rt.separation`, the measure of RPRAE.collapsed_groups). Stop it with Ctrl-C.
+(RPRAE.separation, the measure of RPRAE.collapsed_groups). Stop it with Ctrl-C.
 """
 
 from __future__ import annotations
@@ -15,20 +15,14 @@ from pathlib import Path
 
 import torch
 
-from rprae_rt import separation
 from rprae_train import checkpoint
 from rprae_train.folds import Fold
-from rprae_train.synonyms import TOKENS, group_of, part_of_speech
 
 
 def line(path: Path) -> tuple[int, str]:
     model, meta = checkpoint.load_model(path)
     iteration = int(torch.load(path, weights_only=True)["iteration"])
-    words = Fold(meta.fold).trained_words
-    with torch.no_grad():
-        table = model.token_table().cpu().numpy()
-    groups = [group_of(w) for w in words]
-    m = separation.separation(table[[TOKENS.index(w) for w in words]], groups, [part_of_speech(g) for g in groups])
+    m = model.separation(Fold(meta.fold).trained_words)
     parts = [k.split("s: within")[0] for k in m if k.endswith("s: within a group")]
     text = " ".join(f"{q}={m[f'{q}s: within a group']:.2f}/{m[f'{q}s: between groups']:.2f}" for q in parts)
     return iteration, text
