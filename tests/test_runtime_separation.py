@@ -32,6 +32,13 @@ def test_a_part_of_speech_whose_groups_lie_on_one_point_is_named_with_its_cosine
     assert within > 0.9 and between > within - separation.COLLAPSE_MARGIN
 
 
+def test_a_collapse_is_described_in_one_wording_every_message_shares():
+    found = {"adjective": (0.934, 0.921), "verb": (0.5, 0.45)}
+    assert (
+        separation.describe_collapse(found) == "adjectives 0.93 within, 0.92 between; verbs 0.50 within, 0.45 between"
+    )
+
+
 def test_one_group_and_part_per_vector():
     with pytest.raises(ValueError, match="8 vectors for 7 groups and 8 parts of speech"):
         separation.separation(vectors(False), GROUPS[:7], PARTS)

@@ -151,7 +151,7 @@ def test_the_train_command_warns_of_a_run_whose_retrofit_layer_collapsed_a_part_
     monkeypatch.setattr(RPRAE, "collapsed_groups", lambda self, words: {"adjective": (0.93, 0.92)})
     assert cli.main([*args, "--out", str(tmp_path / "b")]) == 0
     err = capsys.readouterr().err
-    assert "warning:" in err and "maps the adjectives' groups onto one another (mean cosine 0.93 within" in err
+    assert "warning:" in err and "onto one another (mean cosine adjectives 0.93 within" in err
 
 
 def test_a_run_asked_to_stop_if_collapsed_stops_there_with_its_checkpoint_and_resumes_regardless(
@@ -179,7 +179,10 @@ def test_a_run_asked_to_stop_if_collapsed_stops_there_with_its_checkpoint_and_re
     out = tmp_path / "stopped"
     assert cli.main([*args, "--out", str(out)]) == 3
     err = capsys.readouterr().err
-    assert "at iteration 3 the retrofit layer maps the adjectives' groups onto one another (0.93 within" in err
+    assert (
+        "at iteration 3 the retrofit layer maps a part of speech's groups onto one another "
+        "(mean cosine adjectives 0.93 within" in err
+    )
     assert iteration(out) == 3 and len((out / "log.jsonl").read_text().splitlines()) == 3
     assert cli.main([*args, "--out", str(out), "--resume"]) == 0 and iteration(out) == 4
     assert cli.main([*args[:-1], "5", "--out", str(tmp_path / "late")]) == 2

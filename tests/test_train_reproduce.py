@@ -152,6 +152,15 @@ def test_the_report_names_the_runs_whose_retrofit_layer_collapsed(reproduction, 
     assert "Collapsed retrofit layers: not measured" in report.render(context)
 
 
+def test_a_reproduction_names_its_collapsed_runs_on_stderr_too(capsys):
+    from rprae_train.reproduce import warn_collapsed
+
+    warn_collapsed({"rprae-a": {"collapsed": {"adjective": [0.98, 0.97]}}, "rprae-b": {"collapsed": {}}, "prae-c": {}})
+    err = capsys.readouterr().err
+    assert "warning: run rprae-a:" in err and "adjectives 0.98 within, 0.97 between" in err
+    assert "rprae-b" not in err and "prae-c" not in err
+
+
 def test_an_evaluation_without_a_field_the_report_reads_is_refused():
     from rprae_train import results
 

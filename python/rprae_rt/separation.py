@@ -4,7 +4,7 @@ two groups of one part of speech. A retrofit layer that maps the colours onto on
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
@@ -48,3 +48,9 @@ def collapsed(measured: dict[str, float]) -> dict[str, tuple[float, float]]:
         if not within > between + COLLAPSE_MARGIN:
             out[part] = (within, between)
     return out
+
+
+def describe_collapse(found: Mapping[str, Sequence[float]]) -> str:
+    """A `collapsed` result in words, as every message about a collapse gives it: "adjectives 0.93 within,
+    0.92 between" (mean cosines; parts joined by "; ")."""
+    return "; ".join(f"{part}s {within:.2f} within, {between:.2f} between" for part, (within, between) in found.items())

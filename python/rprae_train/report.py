@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from rprae_rt.separation import COLLAPSE_MARGIN
+from rprae_rt.separation import COLLAPSE_MARGIN, describe_collapse
 from rprae_train import paper
 from rprae_train.plan import Backend, RunSpec, Settings, other_schedule
 from rprae_train.results import N_UNSEEN, RunResult
@@ -207,10 +207,7 @@ def _collapsed_line(ctx: Context) -> str:
         return line + "none."
     return (
         line
-        + "; ".join(
-            f"**{name}** ({', '.join(f'{part}s {w:.2f} within, {b:.2f} between' for part, (w, b) in c.items())})"
-            for name, c in flagged.items()
-        )
+        + "; ".join(f"**{name}** ({describe_collapse(c)})" for name, c in flagged.items())
         + ", in every mean below as trained."
     )
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 import contextlib
 import multiprocessing
 import os
+import sys
 import threading
 import time
 from collections.abc import Iterator
@@ -19,6 +20,7 @@ from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wai
 from pathlib import Path
 
 from rprae_rt._files import write_text
+from rprae_rt.separation import describe_collapse
 from rprae_train import figures, report
 from rprae_train.plan import Backend, RunSpec, Settings, reached
 from rprae_train.results import RunResult
@@ -108,9 +110,22 @@ def reproduce(
         done = cluster.run_all(runs, settings, recordings, backend.address, jobs, progress=progress)
     else:
         done = run_all(runs, settings, jobs, progress=progress)
+    warn_collapsed(done)
     figure_paths = figures.draw(settings, runs, recordings)
     distances = metrics.recording_distances(recordings)
     context = report.Context(settings, runs, done, figure_paths, jobs, time.perf_counter() - start, distances, backend)
     path = settings.out / settings.report
     write_text(path, report.render(context))
     return path
+
+
+def warn_collapsed(done: dict[str, RunResult]) -> None:
+    """Name on stderr each run whose evaluation found its retrofit layer collapsed: the report keeps it in every
+    mean as trained, and a reader of the log should not have to find it there."""
+    for name, result in done.items():
+        if found := result.get("collapsed"):
+            print(
+                f"warning: run {name}: the retrofit layer maps a part of speech's groups onto one another (mean "
+                f"cosine {describe_collapse(found)}); the report names it and keeps it in every mean",
+                file=sys.stderr,
+            )
