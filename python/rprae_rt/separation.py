@@ -54,3 +54,10 @@ def describe_collapse(found: Mapping[str, Sequence[float]]) -> str:
     """A `collapsed` result in words, as every message about a collapse gives it: "adjectives 0.93 within,
     0.92 between" (mean cosines; parts joined by "; ")."""
     return "; ".join(f"{part}s {within:.2f} within, {between:.2f} between" for part, (within, between) in found.items())
+
+
+def collapse_message(found: Mapping[str, Sequence[float]]) -> str:
+    """The clause every warning about a collapsed run starts from."""
+    return (
+        f"the retrofit layer maps a part of speech's groups onto one another (mean cosine {describe_collapse(found)})"
+    )

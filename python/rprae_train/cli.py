@@ -16,7 +16,7 @@ from typing import Any
 
 from rprae_rt._files import write_text
 from rprae_rt.cli import positive
-from rprae_rt.separation import describe_collapse
+from rprae_rt.separation import collapse_message
 
 Handler = Callable[[argparse.Namespace], int]
 REQUIRES = ("torch", "gensim", "tqdm")  # imported before the command runs, so that a missing one is named first
@@ -224,8 +224,8 @@ def _warn_if_collapsed(ckpt: Path) -> None:
     model, meta = checkpoint.load_model(ckpt)
     if found := model.collapsed_groups(Fold(meta.fold).trained_words):
         print(
-            f"warning: {ckpt}: the retrofit layer maps a part of speech's groups onto one another (mean cosine "
-            f"{describe_collapse(found)}): this run collapsed and will confuse its {', '.join(p + 's' for p in found)} "
+            f"warning: {ckpt}: {collapse_message(found)}: this run collapsed and will confuse its "
+            f"{', '.join(p + 's' for p in found)} "
             "(Experiment 1 about a third for colours); train it with another seed",
             file=sys.stderr,
         )

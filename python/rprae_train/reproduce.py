@@ -20,7 +20,7 @@ from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wai
 from pathlib import Path
 
 from rprae_rt._files import write_text
-from rprae_rt.separation import describe_collapse
+from rprae_rt.separation import collapse_message
 from rprae_train import figures, report
 from rprae_train.plan import Backend, RunSpec, Settings, reached
 from rprae_train.results import RunResult
@@ -125,7 +125,6 @@ def warn_collapsed(done: dict[str, RunResult]) -> None:
     for name, result in done.items():
         if found := result.get("collapsed"):
             print(
-                f"warning: run {name}: the retrofit layer maps a part of speech's groups onto one another (mean "
-                f"cosine {describe_collapse(found)}); the report names it and keeps it in every mean",
+                f"warning: run {name}: {collapse_message(found)}; the report names it and keeps it in every mean",
                 file=sys.stderr,
             )

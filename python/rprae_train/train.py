@@ -27,7 +27,7 @@ from torch.profiler import record_function
 from rprae_rt import _arrays, nao
 from rprae_rt._files import write_text
 from rprae_rt.nao import Recording
-from rprae_rt.separation import describe_collapse
+from rprae_rt.separation import collapse_message
 from rprae_train import checkpoint, losses
 from rprae_train.config import ModelConfig, Preset, TrainConfig
 from rprae_train.embeddings import Embeddings
@@ -398,8 +398,7 @@ def _train(trainer: Trainer, run: Run, out: Path, resume: bool, progress: bool, 
             if check and (collapsed := trainer.model.collapsed_groups(Fold(run.fold).trained_words)):
                 bar.close()
                 raise CollapsedRun(
-                    f"{ckpt}: at iteration {trainer.iteration} the retrofit layer maps a part of "
-                    f"speech's groups onto one another (mean cosine {describe_collapse(collapsed)})"
+                    f"{ckpt}: at iteration {trainer.iteration} {collapse_message(collapsed)}"
                     ": stopped (--stop-if-collapsed); train with another seed, or resume to train it on regardless"
                 )
     bar.close()

@@ -2,7 +2,8 @@
 
     python docs/reproduction/experiments/compare.py BASE NEW [--folds 1,2,3,4,5]
 
-BASE and NEW are evaluation.json paths with `{k}` for the fold, e.g.
+BASE and NEW are evaluation.json paths (a reproduction's, or `rprae evaluate --json`'s)
+with `{k}` for the fold, e.g.
 docs/reproduction/cpu-refit/runs/prae-minilm-l6-v2-fold{k}-seed0/evaluation.json. A fold
 is a row when both exist; the last row is the mean of those rows. Test actions unless
 named; percentages.
@@ -26,7 +27,9 @@ HEADER = (
 
 def figures(path: Path) -> np.ndarray:
     """A row's 13 numbers: Exp. 1, seen DTW and proxy, unseen proxy x3, speed x3, training proxy x3, reenactment."""
-    r = results.check(json.loads(path.read_text()), str(path))
+    raw = json.loads(path.read_text())
+    # `rprae evaluate --json` writes no run name, label or training time; the figures do not need them
+    r = results.check({"name": path.name, "label": path.name, "train_seconds": 0.0, **raw}, str(path))
     test, train = r["summary"]["test"], r["summary"]["train"]
     unseen = ("1", "2", "3")
     return np.array(
