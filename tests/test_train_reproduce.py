@@ -185,6 +185,35 @@ def test_an_interrupted_reproduction_resumes_without_retraining(reproduction, na
     assert (run / "evaluation.json").is_file() and (reproduction / "report.md").is_file()
 
 
+def test_runs_evaluated_already_are_read_by_the_driver_and_only_the_others_go_to_workers(
+    reproduction, nao_data, tmp_path, monkeypatch
+):
+    import contextlib
+    from concurrent.futures import Future
+
+    from rprae_train import reproduce
+
+    out = tmp_path / "out"
+    shutil.copytree(reproduction, out)
+    (out / "runs" / "prae-glove-6b-50d-fold4-seed0" / "evaluation.json").unlink()
+    submitted = []
+
+    class InProcess:
+        def submit(self, fn, spec, settings):
+            submitted.append(spec.name)
+            f: Future = Future()
+            f.set_result(fn(spec, settings))
+            return f
+
+    monkeypatch.setattr(reproduce, "worker_pool", lambda jobs: contextlib.nullcontext(InProcess()))
+    settings = plan.Settings(nao_data, out, "tiny")
+    specs = plan.plan(["glove-6b-50d"], [4], "glove-6b-50d")
+    done = reproduce.run_all(specs, settings, jobs=2, progress=False)
+    assert submitted == ["prae-glove-6b-50d-fold4-seed0"] and set(done) == {s.name for s in specs}
+    evaluated = out / "runs" / "prae-glove-6b-50d-fold4-seed0" / "evaluation.json"
+    assert json.loads(json.dumps(done["prae-glove-6b-50d-fold4-seed0"])) == json.loads(evaluated.read_text())
+
+
 def test_a_folder_of_evaluations_alone_continues_the_reproduction(reproduction, nao_data, tmp_path):
     """As the repository keeps docs/reproduction/: each run's evaluation.json and the figures, no checkpoints."""
     kept = tmp_path / "kept"

@@ -22,7 +22,7 @@ from pathlib import Path
 from rprae_rt._files import write_text
 from rprae_rt.separation import collapse_message
 from rprae_train import figures, report
-from rprae_train.plan import Backend, RunSpec, Settings, reached
+from rprae_train.plan import EVALUATION, Backend, RunSpec, Settings, reached
 from rprae_train.results import RunResult
 from rprae_train.runs import execute
 
@@ -66,7 +66,8 @@ def run_all(runs: list[RunSpec], settings: Settings, jobs: int, *, progress: boo
     from rprae_train import config
 
     per_run = config.PRESETS[settings.preset].train.total_iterations
-    done: dict[str, RunResult] = {}
+    # Runs evaluated already are read here, not queued behind the ones that train: the bar counts them done.
+    done = {s.name: execute(s, settings) for s in runs if (settings.folder(s) / EVALUATION).is_file()}
 
     bar = tqdm(
         total=per_run * len(runs),
@@ -77,9 +78,17 @@ def run_all(runs: list[RunSpec], settings: Settings, jobs: int, *, progress: boo
         dynamic_ncols=True,
     )
     with worker_pool(jobs) as pool:
-        futures: dict[Future[RunResult], RunSpec] = {pool.submit(execute, spec, settings): spec for spec in runs}
+        futures: dict[Future[RunResult], RunSpec] = {
+            pool.submit(execute, spec, settings): spec for spec in runs if spec.name not in done
+        }
         pending = set(futures)
-        while pending:
+        while True:
+            running = sorted({futures[f].fold for f in pending})
+            bar.update(reached(settings, runs, per_run) - bar.n)
+            bar.set_postfix_str(f"{len(done)}/{len(runs)} runs done" + (f", folds {running} left" if running else ""))
+            bar.refresh()
+            if not pending:
+                break
             finished, pending = wait(pending, timeout=2.0, return_when=FIRST_COMPLETED)
             for f in finished:
                 spec = futures[f]
@@ -87,12 +96,6 @@ def run_all(runs: list[RunSpec], settings: Settings, jobs: int, *, progress: boo
                     done[spec.name] = f.result()
                 except Exception as e:
                     raise RuntimeError(f"run {spec.name} failed ({settings.folder(spec)}): {e}") from e
-            running = [futures[f].fold for f in pending]
-            bar.update(reached(settings, runs, per_run) - bar.n)
-            bar.set_postfix_str(
-                f"{len(done)}/{len(runs)} runs done" + (f", folds {sorted(set(running))} left" if running else "")
-            )
-            bar.refresh()
     bar.close()
     return done
 
