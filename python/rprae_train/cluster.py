@@ -31,7 +31,7 @@ from rprae_rt._files import write_bytes, write_text
 from rprae_rt.nao import Recording
 from rprae_train.plan import EVALUATION, LOG, RunSpec, Settings, reached
 from rprae_train.results import RunResult
-from rprae_train.runs import execute
+from rprae_train.runs import evaluated, execute
 
 RETRIES = 3  # a task whose worker dies is run again this many times
 # What a worker without the driver's filesystem sends back, in the order they are written: the evaluation,
@@ -101,8 +101,7 @@ def run_all(
     from rprae_train import config
 
     preset = config.PRESETS[settings.preset].train
-    # Runs evaluated already are read here: a worker without this filesystem would train them again.
-    done = {s.name: execute(s, settings, sequences) for s in runs if (settings.folder(s) / EVALUATION).is_file()}
+    done = evaluated(runs, settings, sequences)
     if len(done) == len(runs):
         return done
     if address is None:  # "local": a Ray of its own, even where RAY_ADDRESS or a `ray start` names another

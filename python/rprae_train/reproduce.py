@@ -22,9 +22,9 @@ from pathlib import Path
 from rprae_rt._files import write_text
 from rprae_rt.separation import collapse_message
 from rprae_train import figures, report
-from rprae_train.plan import EVALUATION, Backend, RunSpec, Settings, reached
+from rprae_train.plan import Backend, RunSpec, Settings, reached
 from rprae_train.results import RunResult
-from rprae_train.runs import execute
+from rprae_train.runs import evaluated, execute
 
 
 def exit_with_parent() -> None:
@@ -66,8 +66,7 @@ def run_all(runs: list[RunSpec], settings: Settings, jobs: int, *, progress: boo
     from rprae_train import config
 
     per_run = config.PRESETS[settings.preset].train.total_iterations
-    # Runs evaluated already are read here, not queued behind the ones that train: the bar counts them done.
-    done = {s.name: execute(s, settings) for s in runs if (settings.folder(s) / EVALUATION).is_file()}
+    done = evaluated(runs, settings)
 
     bar = tqdm(
         total=per_run * len(runs),

@@ -49,6 +49,15 @@ def execute(spec: RunSpec, settings: Settings, sequences: list[Recording] | None
     return result
 
 
+def evaluated(
+    specs: list[RunSpec], settings: Settings, sequences: list[Recording] | None = None
+) -> dict[str, RunResult]:
+    """The runs of `specs` whose evaluation exists, read (and their recipe checked) by `execute`: a reproduction
+    reads them itself rather than hand them to a worker, which would queue them behind the ones that train
+    (or, on another machine, train them again)."""
+    return {s.name: execute(s, settings, sequences) for s in specs if (settings.folder(s) / EVALUATION).is_file()}
+
+
 def same_recipe(result: RunResult, spec: RunSpec, settings: Settings, source: str) -> RunResult:
     """`result` when it was trained as `spec` under `settings.preset` would be; else ValueError naming what differs.
     The recipe is the model and training configuration, not the preset's name: a PRAE run of `cpu` is one of

@@ -16,6 +16,7 @@ import argparse
 import numpy as np
 from sklearn.linear_model import LogisticRegression
 
+from rprae_rt._arrays import unit_rows
 from rprae_train import embeddings
 from rprae_train.synonyms import N_SETS, WORDS, group_of
 
@@ -25,8 +26,8 @@ FAST = [w for w in WORDS if group_of(w) == "fast"]
 
 def probe(name: str) -> None:
     emb = embeddings.load(name)
-    vectors = dict(zip(SLOW + FAST, emb.table(SLOW + FAST)))
-    unit = {w: v / np.linalg.norm(v) for w, v in vectors.items()}
+    table = emb.table(SLOW + FAST)
+    vectors, unit = dict(zip(SLOW + FAST, table)), dict(zip(SLOW + FAST, unit_rows(table)))
     print(f"{emb.name}\n| fold | word | cosine to slow / fast | nearest | right | P(fast), linear |")
     print("|---|---|---|---|---|---|")
     for k in range(N_SETS):

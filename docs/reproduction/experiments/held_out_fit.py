@@ -29,15 +29,21 @@ def nearest(table: torch.Tensor, word: str, trained: list[str]) -> str:
     return found + ("" if group_of(found) == group_of(word) else " X")
 
 
+def fit_mse(layer: torch.nn.Module, x: torch.Tensor, y: torch.Tensor, steps: int) -> float:
+    """Train `layer` in place to map x (N, E) to y (N, E) by MSE (Adam, lr 1e-3); returns the last loss."""
+    opt = torch.optim.Adam(layer.parameters(), lr=1e-3)
+    for _ in range(steps):
+        opt.zero_grad()
+        loss = ((layer(x) - y) ** 2).mean()
+        loss.backward()
+        opt.step()
+    return loss.item()
+
+
 def fit(kind: str, x: torch.Tensor, y: torch.Tensor, seed: int) -> torch.nn.Module:
     torch.manual_seed(seed)
     m: torch.nn.Module = Retrofit(x.shape[1], (400, 400)) if kind == "mlp" else torch.nn.Linear(x.shape[1], y.shape[1])
-    opt = torch.optim.Adam(m.parameters(), lr=1e-3)
-    for _ in range(2000):
-        opt.zero_grad()
-        loss = ((m(x) - y) ** 2).mean()
-        loss.backward()
-        opt.step()
+    fit_mse(m, x, y, 2000)
     return m
 
 

@@ -16,6 +16,7 @@ import argparse
 from pathlib import Path
 
 import torch
+from held_out_fit import fit_mse  # this folder's script, on sys.path when run as one
 
 from rprae_train import checkpoint
 from rprae_train.folds import Fold
@@ -39,16 +40,11 @@ def main() -> None:
         x, y = model.token_vectors[at], model.token_table()[at]
     torch.manual_seed(args.seed)
     fresh = Retrofit(x.shape[1], tuple(model.cfg.retrofit_hidden), residual=model.cfg.retrofit_residual)
-    opt = torch.optim.Adam(fresh.parameters(), lr=1e-3)
-    for _ in range(args.steps):
-        opt.zero_grad()
-        loss = ((fresh(x) - y) ** 2).mean()
-        loss.backward()
-        opt.step()
+    loss = fit_mse(fresh, x, y, args.steps)
     state = checkpoint.read(args.checkpoint)
     state["model_state"] |= {f"retrofit.{k}": v for k, v in fresh.state_dict().items()}
     checkpoint.save(Path(args.out), state)
-    print(f"{args.out}: the fresh layer's MSE on the {len(at)} trained tokens {loss.item():.2e}")
+    print(f"{args.out}: the fresh layer's MSE on the {len(at)} trained tokens {loss:.2e}")
 
 
 if __name__ == "__main__":
