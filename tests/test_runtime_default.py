@@ -11,7 +11,7 @@ import pytest
 
 import rprae_rt
 from rprae_rt import bundle as bundle_files
-from rprae_rt import default, nao
+from rprae_rt import default, nao, separation
 
 
 def test_the_default_bundle_ships_checked_and_small():
@@ -170,4 +170,5 @@ def test_the_retrofit_keeps_the_trained_groups_apart():
     assert set(sep) == {"pre-trained", "retrofitted"}
     for part in ("verb", "adjective", "adverb"):
         # A collapsed run's colours: 0.97 within, 0.96 between (docs/reproduction/README.md).
-        assert after[f"{part}s: within a group"] > after[f"{part}s: between groups"] + 0.15, part
+        assert after[f"{part}s: within a group"] > after[f"{part}s: between groups"] + separation.COLLAPSE_MARGIN, part
+    assert separation.collapsed(after) == {}

@@ -32,6 +32,23 @@ def test_a_part_of_speech_whose_groups_lie_on_one_point_is_named_with_its_cosine
     assert within > 0.9 and between > within - separation.COLLAPSE_MARGIN
 
 
+@pytest.mark.parametrize(
+    ("within", "between"),
+    [
+        (0.9997, 0.853),  # GloVe 50d's retrofitted adverbs on a run with Experiment 1 at 100%: tight, a little apart
+        (0.4, 0.0),  # groups spread wide but as far from one another as unrelated words
+    ],
+)
+def test_groups_apart_by_either_measure_have_not_collapsed(within, between):
+    assert separation.collapsed({"adverbs: within a group": within, "adverbs: between groups": between}) == {}
+
+
+@pytest.mark.parametrize(("within", "between"), [(0.978, 0.973), (0.933, 0.928), (float("nan"), float("nan"))])
+def test_groups_close_by_both_measures_have_collapsed(within, between):
+    found = separation.collapsed({"adjectives: within a group": within, "adjectives: between groups": between})
+    assert list(found) == ["adjective"]
+
+
 def test_a_collapse_is_described_in_one_wording_every_message_shares():
     found = {"adjective": (0.934, 0.921), "verb": (0.5, 0.45)}
     assert (

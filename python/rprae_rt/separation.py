@@ -10,9 +10,13 @@ import numpy as np
 
 from rprae_rt._arrays import unit_rows
 
-# A part of speech whose groups are less than this much further apart within than between has collapsed: the
-# bundles that act right are 0.6-1.0 apart, the collapsed ones 0.0 (docs/reproduction/README.md).
+# A part of speech has collapsed when its groups are both less than COLLAPSE_MARGIN further apart within than
+# between (mean cosine) and less than COLLAPSE_RATIO times as far apart between as within (cosine distance):
+# the collapsed runs are 0.00-0.01 and 0.9-1.2 (their colours, Experiment 1 about a third); MiniLM's runs that act
+# right 0.24-1.36 and 3.1 or more, GloVe 50d's tighter groups 0.10-0.35 and 4.5 or more, Experiment 1 100%
+# (docs/reproduction/experiments/collapse-criterion.txt).
 COLLAPSE_MARGIN = 0.15
+COLLAPSE_RATIO = 2.0
 
 
 def separation(vectors: np.ndarray, groups: Sequence[str], parts: Sequence[str]) -> dict[str, float]:
@@ -39,13 +43,16 @@ def separation(vectors: np.ndarray, groups: Sequence[str], parts: Sequence[str])
 
 
 def collapsed(measured: dict[str, float]) -> dict[str, tuple[float, float]]:
-    """The parts of speech of a `separation` whose groups are less than COLLAPSE_MARGIN further apart within
-    than between: part -> (within, between)."""
+    """The parts of speech of a `separation` whose groups lie on one point: less than COLLAPSE_MARGIN further
+    apart within than between by mean cosine, and less than COLLAPSE_RATIO times as far apart between as within
+    by cosine distance (1 - cosine), so that tight groups a little apart are not taken for one: part ->
+    (within, between)."""
     parts = [k.split("s: within")[0] for k in measured if k.endswith("s: within a group")]
     out = {}
     for part in parts:
         within, between = measured[f"{part}s: within a group"], measured[f"{part}s: between groups"]
-        if not within > between + COLLAPSE_MARGIN:
+        # Written so that a NaN (a zero vector) counts as collapsed.
+        if not (within >= between + COLLAPSE_MARGIN or 1 - between >= COLLAPSE_RATIO * (1 - within)):
             out[part] = (within, between)
     return out
 

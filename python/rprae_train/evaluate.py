@@ -279,26 +279,29 @@ def grounding(model: RPRAE, fold: Fold) -> list[Grounding]:
     """Each held-out word's nearest trained word and cosine, pre-trained and as the description RAE sees it."""
     import torch
 
-    from rprae_train.synonyms import TOKENS, group_of
+    from rprae_train.synonyms import group_of
 
     trained = fold.trained_words
     with torch.no_grad():
         tables = {"pretrained": model.token_vectors.numpy(), "retrofitted": model.token_table().numpy()}
-
-    def nearest(table: np.ndarray, w: str) -> Nearest:
-        unit = table / np.linalg.norm(table, axis=1, keepdims=True)
-        sims = unit[[TOKENS.index(t) for t in trained]] @ unit[TOKENS.index(w)]
-        return {"nearest": trained[int(sims.argmax())], "cosine": float(sims.max())}
-
     return [
         {
             "word": w,
             "group": group_of(w),
-            "pretrained": nearest(tables["pretrained"], w),
-            "retrofitted": nearest(tables["retrofitted"], w),
+            "pretrained": nearest_trained(tables["pretrained"], w, trained),
+            "retrofitted": nearest_trained(tables["retrofitted"], w, trained),
         }
         for w in sorted(fold.unseen)
     ]
+
+
+def nearest_trained(table: np.ndarray, word: str, trained: Sequence[str]) -> Nearest:
+    """`word`'s nearest word of `trained` by cosine in `table` (one row per token of TOKENS)."""
+    from rprae_train.synonyms import TOKENS
+
+    unit = table / np.linalg.norm(table, axis=1, keepdims=True)
+    sims = unit[[TOKENS.index(t) for t in trained]] @ unit[TOKENS.index(word)]
+    return {"nearest": trained[int(sims.argmax())], "cosine": float(sims.max())}
 
 
 def bundle_report(path: str | os.PathLike[str], sequences: list[Recording]) -> Evaluation:

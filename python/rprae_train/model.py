@@ -205,9 +205,9 @@ class RPRAE(nn.Module):
         )
 
     def collapsed_groups(self, words: Iterable[str]) -> dict[str, tuple[float, float]]:
-        """The parts of speech whose groups, among `words` (the trained ones), the retrofit layer maps less than
-        `separation.COLLAPSE_MARGIN` further apart within than between, by mean cosine: part -> (within,
-        between); {} for PRAE, whose words are the pre-trained vectors."""
+        """The parts of speech whose groups, among `words` (the trained ones), the retrofit layer maps onto one
+        point (`separation.collapsed`): part -> (within, between) mean cosines; {} for PRAE, whose words are the
+        pre-trained vectors."""
         return {} if self.retrofit is None else separation.collapsed(self.separation(words))
 
     def encode_description(self, words: torch.Tensor, table: torch.Tensor | None = None) -> torch.Tensor:

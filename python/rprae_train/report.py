@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from rprae_rt.separation import COLLAPSE_MARGIN, describe_collapse
+from rprae_rt.separation import COLLAPSE_MARGIN, COLLAPSE_RATIO, describe_collapse
 from rprae_train import paper
 from rprae_train.plan import Backend, RunSpec, Settings, other_schedule
 from rprae_train.results import N_UNSEEN, RunResult
@@ -199,7 +199,8 @@ def _collapsed_line(ctx: Context) -> str:
     flagged = {name: ctx.results[name]["collapsed"] for name in have if ctx.results[name]["collapsed"]}
     line = (
         f"- Collapsed retrofit layers (a part of speech's groups less than {COLLAPSE_MARGIN} further apart within "
-        f"than between by mean cosine), of the {len(have)} rPRAE runs measured"
+        f"than between by mean cosine and less than {COLLAPSE_RATIO:g} times as far apart between as within by "
+        f"cosine distance), of the {len(have)} rPRAE runs measured"
         + (f" ({len(rprae) - len(have)} more evaluated before rprae recorded it)" if len(have) < len(rprae) else "")
         + ": "
     )

@@ -16,16 +16,14 @@ import argparse
 
 import torch
 
-from rprae_train import checkpoint
+from rprae_train import checkpoint, evaluate
 from rprae_train.folds import Fold
 from rprae_train.model import Retrofit
 from rprae_train.synonyms import TOKENS, WORDS, group_of
 
 
 def nearest(table: torch.Tensor, word: str, trained: list[str]) -> str:
-    unit = table / table.norm(dim=1, keepdim=True)
-    sims = unit[[TOKENS.index(t) for t in trained]] @ unit[TOKENS.index(word)]
-    found = trained[int(sims.argmax())]
+    found = evaluate.nearest_trained(table.numpy(), word, trained)["nearest"]
     return found + ("" if group_of(found) == group_of(word) else " X")
 
 

@@ -1,6 +1,8 @@
 """Add the `collapsed` field to run evaluations written before rprae recorded it, from their checkpoints.
 
-    python docs/reproduction/experiments/record_collapsed.py docs/reproduction/*/runs/*/evaluation.json
+    python docs/reproduction/experiments/record_collapsed.py [--again] docs/reproduction/*/runs/*/evaluation.json
+
+`--again` measures those that have it too (after `rprae_rt.separation.collapsed` changed).
 
 A PRAE run has no retrofit layer and gets {} (RPRAE.collapsed_groups); an rPRAE run gets its checkpoint's
 measure where the checkpoint (gitignored) is still beside the evaluation, and is left as it was otherwise.
@@ -9,8 +11,8 @@ Nothing else in the file changes; each file is rewritten atomically.
 
 from __future__ import annotations
 
+import argparse
 import json
-import sys
 from pathlib import Path
 
 from rprae_rt._files import write_text
@@ -19,9 +21,13 @@ from rprae_train.folds import Fold
 
 
 def main() -> None:
-    for path in map(Path, sys.argv[1:]):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("evaluations", nargs="+", type=Path)
+    ap.add_argument("--again", action="store_true", help="measure evaluations that record it already too")
+    args = ap.parse_args()
+    for path in args.evaluations:
         result = json.loads(path.read_text())
-        if "collapsed" in result:
+        if "collapsed" in result and not args.again:
             continue
         ckpt = path.parent / "checkpoint.pt"
         if result["run"]["model"] == "prae":
@@ -32,8 +38,14 @@ def main() -> None:
         else:
             print(f"{path}: no checkpoint, left unmeasured")
             continue
-        write_text(path, json.dumps(result | {"collapsed": collapsed}, indent=1))
-        print(f"{path}: {collapsed or 'none'}")
+        collapsed = json.loads(json.dumps(collapsed))  # as the file holds it: lists, not tuples
+        was = result.get("collapsed")
+        if was != collapsed:
+            write_text(path, json.dumps(result | {"collapsed": collapsed}, indent=1))
+        print(
+            f"{path}: {collapsed or 'none'}"
+            + (f" (was {was or 'none'})" if "collapsed" in result and was != collapsed else "")
+        )
 
 
 if __name__ == "__main__":
