@@ -62,6 +62,12 @@ def test_the_decoder_refit_is_off_unless_asked_and_adds_its_iterations():
     for bad in (-0.1, float("inf"), float("nan")):
         with pytest.raises(ValueError, match="refit_noise must be a finite number >= 0"):
             TrainConfig(refit_noise=bad)
+    assert all(p.train.refit_weight_decay == 0.0 for p in config.PRESETS.values())
+    del older["refit_weight_decay"]
+    assert TrainConfig.from_dict(older).refit_weight_decay == 0.0
+    for bad in (-0.1, float("inf"), float("nan")):
+        with pytest.raises(ValueError, match="refit_weight_decay must be a finite number >= 0"):
+            TrainConfig(refit_weight_decay=bad)
 
 
 def test_the_retrofit_layer_learns_at_the_autoencoders_rate_unless_told():
@@ -114,6 +120,8 @@ def test_the_cli_sets_weights_the_stop_gradient_and_n_ini_of_a_run(tmp_path):
                 "2",
                 "--refit-noise",
                 "0.05",
+                "--refit-weight-decay",
+                "0.1",
             ]
         )
         == 0
@@ -121,6 +129,7 @@ def test_the_cli_sets_weights_the_stop_gradient_and_n_ini_of_a_run(tmp_path):
     stored = TrainConfig.from_dict(checkpoint.read(tmp_path / "a" / "checkpoint.pt")["train_config"])
     assert stored.loss_weights == LossWeights(stop=0.1) and not stored.detach_stop and stored.n_ini == 7
     assert stored.unpaired == "meaning" and stored.decoder_refit == 2 and stored.refit_noise == 0.05
+    assert stored.refit_weight_decay == 0.1
     assert checkpoint.read(tmp_path / "a" / "checkpoint.pt")["iteration"] == 3  # 1 + the refit's 2
     assert cli.main([*args, "--out", str(tmp_path / "b"), "--loss-weights", "stop=-1"]) == 2
     assert cli.main([*args, "--out", str(tmp_path / "c"), "--decoder-refit", "-1"]) == 2

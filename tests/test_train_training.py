@@ -137,20 +137,21 @@ def test_a_finished_run_gets_a_decoder_refit_as_if_asked_for_from_the_start_and_
         train.train(run(8, iterations=12), recordings, tmp_path / "later", resume=True, progress=False)
 
 
-def test_the_refit_noise_changes_only_the_refit_and_resumes_within_it_as_if_uninterrupted(
-    small_embeddings, fake_data, tmp_path
+@pytest.mark.parametrize("setting", ["refit_noise", "refit_weight_decay"])
+def test_a_refit_setting_changes_only_the_refit_and_resumes_within_it_as_if_uninterrupted(
+    setting, small_embeddings, fake_data, tmp_path
 ):
     emb, _ = small_embeddings
     recordings = nao.load(fake_data)
 
-    def run(noise: float, refit: int = 6) -> train.Run:
-        p = config.preset("tiny", embed_dim=emb.dim, iterations=6, decoder_refit=refit, refit_noise=noise)
+    def run(value: float, refit: int = 6) -> train.Run:
+        p = config.preset("tiny", embed_dim=emb.dim, iterations=6, decoder_refit=refit, **{setting: value})
         return train.Run("rprae", p, 2, 7, emb)
 
-    for name, noise, refit in (("quiet", 0.0, 6), ("direct", 0.5, 6), ("later", 0.0, 0)):
-        train.train(run(noise, refit), recordings, tmp_path / name, progress=False)
+    for name, value, refit in (("quiet", 0.0, 6), ("direct", 0.5, 6), ("later", 0.0, 0)):
+        train.train(run(value, refit), recordings, tmp_path / name, progress=False)
     train.train(run(0.5, 3), recordings, tmp_path / "later", resume=True, progress=False)  # stopped within it
-    with pytest.raises(ValueError, match="in its decoder refit with refit_noise 0.5, this run has 0.0"):
+    with pytest.raises(ValueError, match=f"in its decoder refit with {setting} 0.5, this run has 0.0"):
         train.train(run(0.0), recordings, tmp_path / "later", resume=True, progress=False)
     train.train(run(0.5), recordings, tmp_path / "later", resume=True, progress=False)
     quiet, direct, later = (checkpoint.read(tmp_path / d / "checkpoint.pt") for d in ("quiet", "direct", "later"))

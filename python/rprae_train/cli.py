@@ -158,6 +158,12 @@ def register_train(sub: Any) -> None:
         "(default the preset's, 0)",
     )
     p.add_argument(
+        "--refit-weight-decay",
+        type=float,
+        metavar="W",
+        help="AdamW's weight decay on the decoder during its refit (default the preset's, 0: Adam)",
+    )
+    p.add_argument(
         "--stop-if-collapsed",
         type=positive,
         metavar="N",
@@ -188,6 +194,7 @@ def train_command(args: argparse.Namespace) -> int:
             "unpaired",
             "decoder_refit",
             "refit_noise",
+            "refit_weight_decay",
         )
         if getattr(args, k) is not None
     }

@@ -123,6 +123,9 @@ class TrainConfig:
     # refit sees only the training recordings' z; a description with unseen words gives a z 0.4-1.0 away from its
     # action's (training pairs: 0.05), where a decoder fitted to those points alone may act another movement.
     refit_noise: float = 0.0
+    # AdamW's decoupled weight decay on the refitted decoder (0: Adam, as Algorithm 1). An experiment: it got more
+    # test arms right in a probe, not in the refit (docs/reproduction/README.md, "The test-pattern arm").
+    refit_weight_decay: float = 0.0
     checkpoint_every: int = 500
     threads: int = 1  # torch threads; folds run as parallel processes instead
 
@@ -134,6 +137,10 @@ class TrainConfig:
             raise ValueError(f"decoder_refit must be 0 (none) or more iterations, got {self.decoder_refit}")
         if not 0.0 <= self.refit_noise < float("inf"):
             raise ValueError(f"refit_noise must be a finite number >= 0 (0: none), got {self.refit_noise!r}")
+        if not 0.0 <= self.refit_weight_decay < float("inf"):
+            raise ValueError(
+                f"refit_weight_decay must be a finite number >= 0 (0: none), got {self.refit_weight_decay!r}"
+            )
         if self.joint_from is not None and (self.joint_from < 0 or self.schedule != "alternate"):
             raise ValueError(
                 f"joint_from needs the alternate schedule and an iteration >= 0, got {self.joint_from!r} with "

@@ -383,6 +383,8 @@ def _stop_and_clip(ctx: Context) -> str:
         noise = (
             f" with Gaussian noise of standard deviation {t.refit_noise:g} on each dimension" if t.refit_noise else ""
         )
+        if t.refit_weight_decay:
+            noise += f", with AdamW's weight decay {t.refit_weight_decay:g}"
         parts.append(
             f" after Algorithm 1's {t.iterations:,} iterations the action decoder is re-initialized and trained "
             f"alone for {t.decoder_refit:,} more on the frozen action encoder's latent{noise} "

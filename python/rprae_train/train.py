@@ -212,6 +212,8 @@ class Trainer:
 
     def _decoder_optimizer(self) -> torch.optim.Optimizer:
         params = [p for m in self.model.action.decoder_modules() for p in m.parameters()]
+        if self.cfg.refit_weight_decay:
+            return torch.optim.AdamW(params, lr=self.cfg.lr, weight_decay=self.cfg.refit_weight_decay)
         return torch.optim.Adam(params, lr=self.cfg.lr)
 
     def _update(self, opt: torch.optim.Optimizer) -> None:
@@ -261,6 +263,7 @@ class Trainer:
             "iterations": self.cfg.iterations,
             "decoder_refit": self.cfg.decoder_refit,
             "refit_noise": self.cfg.refit_noise,
+            "refit_weight_decay": self.cfg.refit_weight_decay,
         }
         extended = {**state, "train_config": {**state["train_config"], **lengths}}
         for key in checkpoint.Meta.RESUME:
@@ -279,11 +282,12 @@ class Trainer:
                 f"cannot resume: the checkpoint is in its decoder refit after {theirs} iterations of Algorithm 1, "
                 f"this run has {self.cfg.iterations}"
             )
-        if iteration > theirs and state["train_config"]["refit_noise"] != self.cfg.refit_noise:
-            raise ValueError(
-                f"cannot resume: the checkpoint is in its decoder refit with refit_noise "
-                f"{state['train_config']['refit_noise']}, this run has {self.cfg.refit_noise}"
-            )
+        for key in ("refit_noise", "refit_weight_decay"):
+            if iteration > theirs and state["train_config"][key] != getattr(self.cfg, key):
+                raise ValueError(
+                    f"cannot resume: the checkpoint is in its decoder refit with {key} "
+                    f"{state['train_config'][key]}, this run has {getattr(self.cfg, key)}"
+                )
         self.model.load_state_dict(state["model_state"])
         self.opt_ae.load_state_dict(state["optimizers"]["autoencoders"])
         if self.opt_rf is not None:

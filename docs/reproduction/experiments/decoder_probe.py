@@ -2,15 +2,17 @@
 
     python docs/reproduction/experiments/decoder_probe.py --data ../shared/datasets/prae_nao CHECKPOINT \
         [--units 100] [--iterations 3000] [--every N] [--z-every-step] [--from description|action]
-        [--grad-clip G] [--seed 0] [--own]
+        [--grad-clip G] [--init-image] [--weight-decay W] [--z-dropout P] [--seed 0] [--own]
 
 The checkpoint's description encoder stays frozen. The new decoder has the model's form (z -> initial state,
 each step fed its previous joints and the image; `--z-every-step` also feeds z) and learns only the joints
 of the 54 training patterns from the z of a random seen description of each (`--from action`: from the
 action encoder's z of the recording, as the model's own decoder learns); then it acts the first seen
 description of every recording, and the arm that moves more is compared with the recording's (`--every N`:
-also every N iterations). Against the model's own decoder (`scene_probe.py`): does learning from
-descriptions alone compose the arm? `--own` measures the checkpoint's own decoder the same way instead.
+also every N iterations). `--init-image`: the initial state is tanh(Linear([z, image])), so that the first
+step's gates see a hidden layer of (z, image) rather than a sum of the two. Against the model's own decoder
+(`scene_probe.py`): does learning from descriptions alone compose the arm? `--own` measures the checkpoint's
+own decoder the same way instead.
 """
 
 from __future__ import annotations
@@ -31,15 +33,16 @@ from rprae_train.folds import Fold
 
 
 class Decoder(nn.Module):
-    def __init__(self, z_dim: int, units: int, z_every_step: bool) -> None:
+    def __init__(self, z_dim: int, units: int, z_every_step: bool, init_image: bool = False) -> None:
         super().__init__()
-        self.z_every_step = z_every_step
-        self.init = nn.Linear(z_dim, 2 * units)
+        self.z_every_step, self.init_image = z_every_step, init_image
+        self.init = nn.Linear(z_dim + (10 if init_image else 0), 2 * units)
         self.cell = nn.LSTMCell(20 + (z_dim if z_every_step else 0), units)
         self.out = nn.Linear(units, 10)
 
     def forward(self, z: torch.Tensor, start: torch.Tensor, image: torch.Tensor, steps: int) -> torch.Tensor:
-        h, c = self.init(z).chunk(2, dim=1)
+        state = torch.tanh(self.init(torch.cat([z, image], dim=1))) if self.init_image else self.init(z)
+        h, c = state.chunk(2, dim=1)
         prev, rows = start, [start]
         for _ in range(1, steps):
             x = torch.cat([prev, image, z] if self.z_every_step else [prev, image], dim=1)
@@ -71,6 +74,9 @@ def main() -> None:
     ap.add_argument("--z-every-step", action="store_true")
     ap.add_argument("--from", dest="source", choices=("description", "action"), default="description")
     ap.add_argument("--grad-clip", type=float, default=0.0, help="the largest gradient norm (0: none), as in training")
+    ap.add_argument("--init-image", action="store_true", help="the initial state from (z, image) through tanh")
+    ap.add_argument("--weight-decay", type=float, default=0.0, help="AdamW's decoupled weight decay (0: Adam)")
+    ap.add_argument("--z-dropout", type=float, default=0.0, help="dropout on z while training (0: none)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--own", action="store_true", help="measure the checkpoint's own decoder; train none")
     args = ap.parse_args()
@@ -92,8 +98,8 @@ def main() -> None:
         )
         return
 
-    decoder = Decoder(model.cfg.z_dim, args.units, args.z_every_step)
-    opt = torch.optim.Adam(decoder.parameters(), 1e-3)
+    decoder = Decoder(model.cfg.z_dim, args.units, args.z_every_step, args.init_image)
+    opt = torch.optim.AdamW(decoder.parameters(), 1e-3, weight_decay=args.weight_decay)
     padded, lengths = (torch.from_numpy(a) for a in _arrays.pad([r.joints for r in train]))
     images = torch.from_numpy(np.stack([r.image for r in train]))
     t = torch.arange(padded.shape[1])[None, :]
@@ -107,6 +113,8 @@ def main() -> None:
             z = z_act[idx]
         else:
             z = agent.encode_descriptions([seen[i][rng.integers(len(seen[i]))] for i in idx])
+        if args.z_dropout:
+            z = torch.nn.functional.dropout(z, args.z_dropout)
         acted = decoder(z, padded[idx, 0], images[idx], padded.shape[1])
         rows = (t >= 1) & (t < lengths[idx][:, None])
         loss = ((acted - padded[idx]) ** 2)[rows].mean()
@@ -120,6 +128,7 @@ def main() -> None:
     right = {split: 100 * arm_right(decoder, agent, fold, rs) for split, rs in (("train", train), ("test", test))}
     print(
         f"{args.checkpoint}: from the {args.source} z, units {args.units}, z every step {args.z_every_step}, "
+        f"init from image {args.init_image}, weight decay {args.weight_decay}, z dropout {args.z_dropout}, "
         f"{args.iterations} iterations "
         f"({time.perf_counter() - start:.0f} s), joint MSE {loss.item():.4f}: arm right on training patterns "
         f"{right['train']:.1f}%, on test patterns {right['test']:.1f}%"
