@@ -419,16 +419,16 @@ def test_the_protocol_says_when_the_action_decoder_was_refitted():
     assert "noise" not in said("cpu-meaning-refit").split("alone for")[1].split(";")[0]
 
 
-def test_the_protocol_states_the_refit_noise(monkeypatch):
+def test_the_protocol_states_the_refit_noise_and_weight_decay(monkeypatch):
     from rprae_train import config, report
 
     noisy = config.PRESETS["cpu-refit"]
-    noisy = replace(noisy, name="noisy", train=replace(noisy.train, refit_noise=0.05))
+    noisy = replace(noisy, name="noisy", train=replace(noisy.train, refit_noise=0.05, refit_weight_decay=0.1))
     monkeypatch.setitem(config.PRESETS, "noisy", noisy)
     said = report._stop_and_clip(
         report.Context(plan.Settings(Path("data"), Path("out"), preset="noisy"), [], {}, {}, 1, 0.0, {})
     )
     assert (
-        "alone for 6,000 more on the frozen action encoder's latent with Gaussian noise of standard deviation 0.05"
-        in said
+        "alone for 6,000 more on the frozen action encoder's latent with Gaussian noise of standard deviation 0.05 "
+        "on each dimension, with AdamW's weight decay 0.1 (" in said
     )

@@ -380,14 +380,12 @@ def _stop_and_clip(ctx: Context) -> str:
             "(`TrainConfig.grad_clip`);"
         )
     if t.decoder_refit:
-        noise = (
-            f" with Gaussian noise of standard deviation {t.refit_noise:g} on each dimension" if t.refit_noise else ""
-        )
+        how = f" with Gaussian noise of standard deviation {t.refit_noise:g} on each dimension" if t.refit_noise else ""
         if t.refit_weight_decay:
-            noise += f", with AdamW's weight decay {t.refit_weight_decay:g}"
+            how += f", with AdamW's weight decay {t.refit_weight_decay:g}"
         parts.append(
             f" after Algorithm 1's {t.iterations:,} iterations the action decoder is re-initialized and trained "
-            f"alone for {t.decoder_refit:,} more on the frozen action encoder's latent{noise} "
+            f"alone for {t.decoder_refit:,} more on the frozen action encoder's latent{how} "
             "(`TrainConfig.decoder_refit`; not the paper's);"
         )
     return "".join(parts)
