@@ -2,7 +2,7 @@
 
     python docs/reproduction/experiments/decoder_probe.py --data ../shared/datasets/prae_nao CHECKPOINT \
         [--units 100] [--iterations 3000] [--every N] [--z-every-step] [--from description|action]
-        [--grad-clip G] [--init-image] [--weight-decay W] [--z-dropout P] [--seed 0] [--own]
+        [--grad-clip G] [--init-image] [--weight-decay W] [--z-dropout P] [--arm-loss W] [--seed 0] [--own]
 
 The checkpoint's description encoder stays frozen. The new decoder has the model's form (z -> initial state,
 each step fed its previous joints and the image; `--z-every-step` also feeds z) and learns only the joints
@@ -10,9 +10,10 @@ of the 54 training patterns from the z of a random seen description of each (`--
 action encoder's z of the recording, as the model's own decoder learns); then it acts the first seen
 description of every recording, and the arm that moves more is compared with the recording's (`--every N`:
 also every N iterations). `--init-image`: the initial state is tanh(Linear([z, image])), so that the first
-step's gates see a hidden layer of (z, image) rather than a sum of the two. Against the model's own decoder
-(`scene_probe.py`): does learning from descriptions alone compose the arm? `--own` measures the checkpoint's
-own decoder the same way instead.
+step's gates see a hidden layer of (z, image) rather than a sum of the two; `--arm-loss W` adds W times a
+cross-entropy of the moving arm read linearly from the initial h (the arm as a target, not only through the
+joints). Against the model's own decoder (`scene_probe.py`): does learning from descriptions alone compose the
+arm? `--own` measures the checkpoint's own decoder the same way instead.
 """
 
 from __future__ import annotations
@@ -37,12 +38,15 @@ class Decoder(nn.Module):
         super().__init__()
         self.z_every_step, self.init_image = z_every_step, init_image
         self.init = nn.Linear(z_dim + (10 if init_image else 0), 2 * units)
+        self.arm = nn.Linear(units, 2)  # --arm-loss: which arm moves, read from the initial h
+        self.h0 = torch.zeros(0)
         self.cell = nn.LSTMCell(20 + (z_dim if z_every_step else 0), units)
         self.out = nn.Linear(units, 10)
 
     def forward(self, z: torch.Tensor, start: torch.Tensor, image: torch.Tensor, steps: int) -> torch.Tensor:
         state = torch.tanh(self.init(torch.cat([z, image], dim=1))) if self.init_image else self.init(z)
         h, c = state.chunk(2, dim=1)
+        self.h0 = h
         prev, rows = start, [start]
         for _ in range(1, steps):
             x = torch.cat([prev, image, z] if self.z_every_step else [prev, image], dim=1)
@@ -77,6 +81,13 @@ def main() -> None:
     ap.add_argument("--init-image", action="store_true", help="the initial state from (z, image) through tanh")
     ap.add_argument("--weight-decay", type=float, default=0.0, help="AdamW's decoupled weight decay (0: Adam)")
     ap.add_argument("--z-dropout", type=float, default=0.0, help="dropout on z while training (0: none)")
+    ap.add_argument(
+        "--arm-loss",
+        type=float,
+        default=0.0,
+        help="weight of a cross-entropy of the moving arm on the "
+        "initial h (0: none; with --init-image it sees the image)",
+    )
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--own", action="store_true", help="measure the checkpoint's own decoder; train none")
     args = ap.parse_args()
@@ -102,6 +113,7 @@ def main() -> None:
     opt = torch.optim.AdamW(decoder.parameters(), 1e-3, weight_decay=args.weight_decay)
     padded, lengths = (torch.from_numpy(a) for a in _arrays.pad([r.joints for r in train]))
     images = torch.from_numpy(np.stack([r.image for r in train]))
+    right = torch.tensor([r.arm == "right" for r in train], dtype=torch.long)
     t = torch.arange(padded.shape[1])[None, :]
     if args.source == "action":
         with torch.no_grad():
@@ -118,6 +130,8 @@ def main() -> None:
         acted = decoder(z, padded[idx, 0], images[idx], padded.shape[1])
         rows = (t >= 1) & (t < lengths[idx][:, None])
         loss = ((acted - padded[idx]) ** 2)[rows].mean()
+        if args.arm_loss:
+            loss = loss + args.arm_loss * nn.functional.cross_entropy(decoder.arm(decoder.h0), right[idx])
         opt.zero_grad()
         loss.backward()
         if args.grad_clip:
@@ -126,9 +140,13 @@ def main() -> None:
         if args.every and it % args.every == 0 and it < args.iterations:
             print(f"  {it}: arm right on test patterns {100 * arm_right(decoder, agent, fold, test):.1f}%", flush=True)
     right = {split: 100 * arm_right(decoder, agent, fold, rs) for split, rs in (("train", train), ("test", test))}
+    if args.arm_loss:  # the head's own reading, from the h0 that the test recordings' arm_right just set
+        said = decoder.arm(decoder.h0).argmax(dim=1).numpy() == 1
+        print(f"  the arm head on test patterns: {100 * np.mean(said == [r.arm == 'right' for r in test]):.1f}% right")
     print(
         f"{args.checkpoint}: from the {args.source} z, units {args.units}, z every step {args.z_every_step}, "
         f"init from image {args.init_image}, weight decay {args.weight_decay}, z dropout {args.z_dropout}, "
+        f"arm loss {args.arm_loss}, "
         f"{args.iterations} iterations "
         f"({time.perf_counter() - start:.0f} s), joint MSE {loss.item():.4f}: arm right on training patterns "
         f"{right['train']:.1f}%, on test patterns {right['test']:.1f}%"
