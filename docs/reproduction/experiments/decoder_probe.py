@@ -2,7 +2,8 @@
 
     python docs/reproduction/experiments/decoder_probe.py --data ../shared/datasets/prae_nao CHECKPOINT \
         [--units 100] [--iterations 3000] [--every N] [--z-every-step] [--from description|action]
-        [--grad-clip G] [--init-image] [--weight-decay W] [--z-dropout P] [--arm-loss W] [--seed 0] [--own]
+        [--grad-clip G] [--init-image] [--weight-decay W] [--z-dropout P] [--arm-loss W] [--arm-gate]
+        [--seed 0] [--own]
 
 The checkpoint's description encoder stays frozen. The new decoder has the model's form (z -> initial state,
 each step fed its previous joints and the image; `--z-every-step` also feeds z) and learns only the joints
@@ -12,8 +13,9 @@ description of every recording, and the arm that moves more is compared with the
 also every N iterations). `--init-image`: the initial state is tanh(Linear([z, image])), so that the first
 step's gates see a hidden layer of (z, image) rather than a sum of the two; `--arm-loss W` adds W times a
 cross-entropy of the moving arm read linearly from the initial h (the arm as a target, not only through the
-joints). Against the model's own decoder (`scene_probe.py`): does learning from descriptions alone compose the
-arm? `--own` measures the checkpoint's own decoder the same way instead.
+joints); `--arm-gate` scales each arm's move from the initial posture by the head's probability of it.
+Against the model's own decoder (`scene_probe.py`): does learning from descriptions alone compose the arm?
+`--own` measures the checkpoint's own decoder the same way instead.
 """
 
 from __future__ import annotations
@@ -34,9 +36,11 @@ from rprae_train.folds import Fold
 
 
 class Decoder(nn.Module):
-    def __init__(self, z_dim: int, units: int, z_every_step: bool, init_image: bool = False) -> None:
+    def __init__(
+        self, z_dim: int, units: int, z_every_step: bool, init_image: bool = False, arm_gate: bool = False
+    ) -> None:
         super().__init__()
-        self.z_every_step, self.init_image = z_every_step, init_image
+        self.z_every_step, self.init_image, self.arm_gate = z_every_step, init_image, arm_gate
         self.init = nn.Linear(z_dim + (10 if init_image else 0), 2 * units)
         self.arm = nn.Linear(units, 2)  # --arm-loss: which arm moves, read from the initial h
         self.h0 = torch.zeros(0)
@@ -47,11 +51,16 @@ class Decoder(nn.Module):
         state = torch.tanh(self.init(torch.cat([z, image], dim=1))) if self.init_image else self.init(z)
         h, c = state.chunk(2, dim=1)
         self.h0 = h
+        if self.arm_gate:  # each arm's joints move from the start by the head's probability of that arm
+            p = torch.softmax(self.arm(h), dim=1)
+            gate = torch.cat([p[:, :1].expand(-1, 5), p[:, 1:].expand(-1, 5)], dim=1)
         prev, rows = start, [start]
         for _ in range(1, steps):
             x = torch.cat([prev, image, z] if self.z_every_step else [prev, image], dim=1)
             h, c = self.cell(x, (h, c))
             prev = torch.tanh(self.out(h))
+            if self.arm_gate:
+                prev = start + gate * (prev - start)
             rows.append(prev)
         return torch.stack(rows, dim=1)
 
@@ -88,6 +97,7 @@ def main() -> None:
         help="weight of a cross-entropy of the moving arm on the "
         "initial h (0: none; with --init-image it sees the image)",
     )
+    ap.add_argument("--arm-gate", action="store_true", help="the arm head's probabilities scale each arm's move")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--own", action="store_true", help="measure the checkpoint's own decoder; train none")
     args = ap.parse_args()
@@ -109,7 +119,7 @@ def main() -> None:
         )
         return
 
-    decoder = Decoder(model.cfg.z_dim, args.units, args.z_every_step, args.init_image)
+    decoder = Decoder(model.cfg.z_dim, args.units, args.z_every_step, args.init_image, args.arm_gate)
     opt = torch.optim.AdamW(decoder.parameters(), 1e-3, weight_decay=args.weight_decay)
     padded, lengths = (torch.from_numpy(a) for a in _arrays.pad([r.joints for r in train]))
     images = torch.from_numpy(np.stack([r.image for r in train]))
@@ -146,7 +156,7 @@ def main() -> None:
     print(
         f"{args.checkpoint}: from the {args.source} z, units {args.units}, z every step {args.z_every_step}, "
         f"init from image {args.init_image}, weight decay {args.weight_decay}, z dropout {args.z_dropout}, "
-        f"arm loss {args.arm_loss}, "
+        f"arm loss {args.arm_loss}, arm gate {args.arm_gate}, "
         f"{args.iterations} iterations "
         f"({time.perf_counter() - start:.0f} s), joint MSE {loss.item():.4f}: arm right on training patterns "
         f"{right['train']:.1f}%, on test patterns {right['test']:.1f}%"
