@@ -19,6 +19,8 @@ Model = Literal["rprae", "prae"]
 Schedule = Literal["alternate", "joint"]
 # Which combinations of a batch Eq. 3 does not treat as unpaired (rprae_train.losses.binding).
 Unpaired = Literal["pattern", "meaning"]
+# The decoder refit's settings (TrainConfig): a run resumed before its refit may change them, one inside it not.
+REFIT_SETTINGS = ("refit_noise", "refit_weight_decay")
 
 
 @dataclass(frozen=True)
@@ -135,12 +137,9 @@ class TrainConfig:
                 raise ValueError(f"{name} must be at least 1, got {getattr(self, name)}")
         if self.decoder_refit < 0:
             raise ValueError(f"decoder_refit must be 0 (none) or more iterations, got {self.decoder_refit}")
-        if not 0.0 <= self.refit_noise < float("inf"):
-            raise ValueError(f"refit_noise must be a finite number >= 0 (0: none), got {self.refit_noise!r}")
-        if not 0.0 <= self.refit_weight_decay < float("inf"):
-            raise ValueError(
-                f"refit_weight_decay must be a finite number >= 0 (0: none), got {self.refit_weight_decay!r}"
-            )
+        for name in REFIT_SETTINGS:
+            if not 0.0 <= getattr(self, name) < float("inf"):
+                raise ValueError(f"{name} must be a finite number >= 0 (0: none), got {getattr(self, name)!r}")
         if self.joint_from is not None and (self.joint_from < 0 or self.schedule != "alternate"):
             raise ValueError(
                 f"joint_from needs the alternate schedule and an iteration >= 0, got {self.joint_from!r} with "

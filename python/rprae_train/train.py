@@ -29,7 +29,7 @@ from rprae_rt._files import write_text
 from rprae_rt.nao import Recording
 from rprae_rt.separation import collapse_message
 from rprae_train import checkpoint, losses
-from rprae_train.config import ModelConfig, Preset, TrainConfig
+from rprae_train.config import REFIT_SETTINGS, ModelConfig, Preset, TrainConfig
 from rprae_train.embeddings import Embeddings
 from rprae_train.folds import Actions, Fold
 from rprae_train.model import RPRAE
@@ -262,8 +262,7 @@ class Trainer:
         lengths = {
             "iterations": self.cfg.iterations,
             "decoder_refit": self.cfg.decoder_refit,
-            "refit_noise": self.cfg.refit_noise,
-            "refit_weight_decay": self.cfg.refit_weight_decay,
+            **{key: getattr(self.cfg, key) for key in REFIT_SETTINGS},
         }
         extended = {**state, "train_config": {**state["train_config"], **lengths}}
         for key in checkpoint.Meta.RESUME:
@@ -282,7 +281,7 @@ class Trainer:
                 f"cannot resume: the checkpoint is in its decoder refit after {theirs} iterations of Algorithm 1, "
                 f"this run has {self.cfg.iterations}"
             )
-        for key in ("refit_noise", "refit_weight_decay"):
+        for key in REFIT_SETTINGS:
             if iteration > theirs and state["train_config"][key] != getattr(self.cfg, key):
                 raise ValueError(
                     f"cannot resume: the checkpoint is in its decoder refit with {key} "
