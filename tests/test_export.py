@@ -196,6 +196,34 @@ def test_a_residual_retrofit_layer_is_exported_with_its_identity_path(nao_data, 
     assert np.abs(got - vectors.numpy()).max() < 0.5  # near the identity after 3 steps: the path is there
 
 
+def test_an_arm_gated_decoder_is_exported_with_its_gate(nao_data, tmp_path):
+    from dataclasses import replace
+
+    from rprae_rt.model import _length
+    from rprae_train import config, embeddings, export, train
+
+    emb = embeddings.load()
+    sequences = nao.load(nao_data)
+    tiny = config.preset("tiny", embed_dim=emb.dim)
+    gated = replace(tiny, model=replace(tiny.model, arm_gate=True))
+    t = train.Trainer(train.Run("rprae", gated, 2, 0, emb), sequences)
+    for _ in range(3):
+        t.step()
+    checkpoint.save(tmp_path / "checkpoint.pt", t.state())
+    export.export_bundle(tmp_path / "checkpoint.pt", emb, sequences, tmp_path / "bundle", n_frequent=300)
+    model, _ = checkpoint.load_model(tmp_path / "checkpoint.pt")
+    padded, lengths = _arrays.pad([s.joints for s in sequences])
+    joints, images = torch.from_numpy(padded), torch.from_numpy(np.stack([s.image for s in sequences]))
+    with torch.no_grad():
+        z = model.action.encode(joints, images, torch.from_numpy(lengths))
+        acted, steps = model.act(z, joints[:, 0], images)
+    o_joints, o_stop = session(tmp_path / "bundle", "action_decoder.onnx").run(
+        None, {"z": z.numpy(), "start": joints[:, 0].numpy(), "image": images.numpy()}
+    )
+    np.testing.assert_allclose(o_joints, acted.numpy(), atol=TOL, rtol=0)
+    assert [_length(s, 0.5) for s in o_stop] == steps.tolist()
+
+
 @pytest.mark.parametrize("dim", [50, 384])
 def test_the_table_beside_a_word_encoder_keeps_its_byte_budget_whatever_the_dimension(dim):
     words = export.table_words(dim, encoder=True)

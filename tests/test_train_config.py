@@ -12,7 +12,8 @@ from rprae_train.config import LossWeights, TrainConfig
 
 def test_every_preset_trains_the_stop_head_detached_with_unit_weights_and_clipped_gradients():
     for name, p in config.PRESETS.items():
-        assert p.train.detach_stop and p.train.loss_weights == LossWeights() and p.train.grad_clip == 1.0, name
+        weights = LossWeights(arm=1.0) if p.model.arm_gate else LossWeights()  # the arm head's term, where it is
+        assert p.train.detach_stop and p.train.loss_weights == weights and p.train.grad_clip == 1.0, name
     with pytest.raises(ValueError, match="grad_clip must be a finite number >= 0"):
         TrainConfig(grad_clip=-1.0)
 
@@ -20,7 +21,7 @@ def test_every_preset_trains_the_stop_head_detached_with_unit_weights_and_clippe
 def test_loss_weights_parse_from_the_command_line_form():
     assert LossWeights.parse("stop=0.1") == LossWeights(stop=0.1)
     assert LossWeights.parse(" action=2, binding=0 ") == LossWeights(action=2.0, binding=0.0)
-    with pytest.raises(ValueError, match="TERM among description, action, stop, binding, crossed, got 'joints=2'"):
+    with pytest.raises(ValueError, match="TERM among description, action, stop, binding, crossed, arm, got 'joints=2'"):
         LossWeights.parse("joints=2")
     with pytest.raises(ValueError, match="got 'stop'"):
         LossWeights.parse("stop")

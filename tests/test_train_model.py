@@ -240,3 +240,70 @@ def test_a_retrofit_layer_that_maps_the_colours_onto_one_point_is_found_and_prae
     monkeypatch.setattr(m, "token_table", lambda noise=None: table)
     assert list(m.collapsed_groups(WORDS)) == ["adjective"]
     assert model(retrofit=False).collapsed_groups(WORDS) == {}
+
+
+class TestArmGate:
+    """ModelConfig.arm_gate (not the paper's): each arm moves from the initial posture by the arm head's
+    probability of it, read from an initial state that sees (z, image); the `arm` loss trains that head."""
+
+    def gated(self) -> RPRAE:
+        torch.manual_seed(0)
+        return RPRAE(ModelConfig(**{**CFG.to_dict(), "arm_gate": True}), torch.randn(41, 6))
+
+    def test_off_by_default_with_no_head_and_no_term(self):
+        m = model()
+        assert not ModelConfig().arm_gate and m.action.arm is None
+        assert "arm" not in losses.compute(m, batch())
+        with pytest.raises(ValueError, match="no arm head"):
+            m.action.arm_logits(torch.zeros(2, 5), torch.zeros(2, 10))
+
+    @pytest.mark.parametrize("arm", ["left", "right"])
+    def test_the_arm_the_head_rules_out_stays_at_its_initial_posture(self, arm):
+        from rprae_rt import nao
+
+        m, b = self.gated(), batch()
+        with torch.no_grad():
+            m.action.arm.weight.zero_()
+            m.action.arm.bias.copy_(torch.tensor([30.0, -30.0] if arm == "left" else [-30.0, 30.0]))
+        z = m.action.encode(b.joints, b.image, b.lengths)
+        joints, _ = m.action.decode(z, b.joints[:, 0], b.image, 9)
+        still = nao.ARM_COLUMNS["right" if arm == "left" else "left"]
+        moved = joints[:, :, nao.ARM_COLUMNS[arm]] - b.joints[:, None, 0, nao.ARM_COLUMNS[arm]]
+        torch.testing.assert_close(joints[:, :, still], b.joints[:, None, 0, still].expand(-1, 9, -1))
+        assert moved.abs().max() > 0.05
+
+    def test_the_initial_state_reads_the_image(self):
+        m, b = self.gated(), batch()
+        z = m.action.encode(b.joints, b.image, b.lengths)
+        assert not torch.equal(m.action.arm_logits(z, b.image), m.action.arm_logits(z, b.image + 1))
+
+    def test_the_arm_term_is_the_heads_cross_entropy_from_both_latents_against_each_patterns_moving_arm(self):
+        m, b = self.gated(), batch()
+        b.pattern = torch.tensor([0, 3, 38, 41])  # left, right, left, right (rprae_rt.nao.movement)
+        out = losses.compute(m, b, weights=LossWeights(arm=2.0))
+        arms = torch.tensor([0, 1, 0, 1])
+        expected = [torch.nn.functional.cross_entropy(m.action.arm_logits(z, b.image), arms) for z in z_pair(m, b)]
+        torch.testing.assert_close(out["arm"], (expected[0] + expected[1]) / 2)
+        plain = {k: v for k, v in out.items() if k not in ("arm", "total")}
+        torch.testing.assert_close(out["total"], sum(plain.values()) + 2.0 * out["arm"])
+
+    def test_the_arm_term_reaches_the_action_encoder_and_not_the_description_encoder(self):
+        m, b = self.gated(), batch()
+        w = LossWeights(description=0, action=0, stop=0, binding=0, arm=1)
+        losses.compute(m, b, weights=w)["total"].backward()
+        moved = {n for n, p in m.named_parameters() if p.grad is not None and p.grad.abs().sum() > 0}
+        assert any(n.startswith("action.arm") for n in moved) and any(n.startswith("action.encoder") for n in moved)
+        assert not any(n.startswith(("description.", "retrofit.")) for n in moved)
+
+    def test_the_head_is_part_of_the_decoder_a_refit_draws_again(self):
+        m = self.gated()
+        assert any(mod is m.action.arm for mod in m.action.decoder_modules())
+        assert all(mod is not None for mod in model().action.decoder_modules())
+
+    def test_an_arm_weight_needs_the_gate(self):
+        from rprae_train import config
+
+        with pytest.raises(ValueError, match="loss weight 'arm' is 1.0 but the model has no arm head"):
+            config.Preset("x", ModelConfig(), config.TrainConfig(loss_weights=LossWeights(arm=1.0)))
+        assert config.preset("cpu-refit-arm").model.arm_gate
+        assert config.preset("cpu-refit-arm", model="prae").train.loss_weights.arm == 1.0

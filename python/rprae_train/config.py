@@ -40,6 +40,15 @@ class ModelConfig:
     max_steps: int = 50  # generation stops here at the latest
     stop_threshold: float = 0.5
     margin: float = 1.0  # of the binding loss
+    # Not the paper's: the action decoder's initial state is a tanh layer of (z, image), a head on it gives each
+    # arm's probability and each arm's joints move from the initial posture by it (rprae_train.model), trained
+    # with the `arm` loss. Without it the decoder acts the wrong arm for some test patterns (docs/reproduction/
+    # README.md, "The test-pattern arm").
+    arm_gate: bool = False
+
+    def __post_init__(self) -> None:
+        if self.arm_gate and (self.n_joints, self.n_image) != (10, 10):
+            raise ValueError(f"arm_gate needs the NAO's 10 joints (5 an arm) and 10 image features, got {self}")
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -61,6 +70,7 @@ class LossWeights:
     stop: float = 1.0  # end-of-action binary cross-entropy
     binding: float = 1.0  # Eq. 3
     crossed: float = 0.0  # joint MSE of the action decoded from the description's z (not in the paper)
+    arm: float = 0.0  # cross-entropy of the arm head, ModelConfig.arm_gate (not in the paper)
 
     def __post_init__(self) -> None:
         for name, value in asdict(self).items():
@@ -189,6 +199,13 @@ class Preset:
     model: ModelConfig = field(default_factory=ModelConfig)
     train: TrainConfig = field(default_factory=TrainConfig)
 
+    def __post_init__(self) -> None:
+        if self.train.loss_weights.arm and not self.model.arm_gate:
+            raise ValueError(
+                f"preset {self.name!r}: loss weight 'arm' is {self.train.loss_weights.arm} but the model has no "
+                "arm head (ModelConfig.arm_gate is off)"
+            )
+
 
 PRESETS: dict[str, Preset] = {
     # Section IV of the paper: 500 units, z = 500, 100 epochs of 173 batches of 120.
@@ -225,6 +242,12 @@ PRESETS: dict[str, Preset] = {
     # next default's candidate (docs/reproduction/README.md, "A decoder refitted on the finished z").
     "cpu-refit": Preset(
         "cpu-refit", ModelConfig(units=100, z_dim=100), TrainConfig(iterations=12_000, decoder_refit=6_000)
+    ),
+    # cpu-refit with the arm gate (ModelConfig.arm_gate) and its loss: not the paper's architecture.
+    "cpu-refit-arm": Preset(
+        "cpu-refit-arm",
+        ModelConfig(units=100, z_dim=100, arm_gate=True),
+        TrainConfig(iterations=12_000, decoder_refit=6_000, loss_weights=LossWeights(arm=1.0)),
     ),
     # cpu-meaning, then a decoder refit of 6,000 iterations (TrainConfig.decoder_refit), for rPRAE and PRAE alike.
     "cpu-meaning-refit": Preset(

@@ -40,7 +40,7 @@ from rprae_rt.nao import Recording
 from rprae_train import checkpoint, word_encoder
 from rprae_train.embeddings import Embeddings, frequent_words
 from rprae_train.folds import Fold
-from rprae_train.model import DESCRIPTION_LENGTH, RPRAE
+from rprae_train.model import ARM_OF_JOINT, DESCRIPTION_LENGTH, RPRAE
 from rprae_train.synonyms import BOS_EOS, COLORS, PARTS_OF_SPEECH, TOKENS, WORDS, group_of
 
 OPSET = 17
@@ -90,7 +90,8 @@ class _ActionDecoder(nn.Module):
     cost is per node): sigmoid(x) = (1 + tanh(x / 2)) / 2, so the gates take one tanh of half-scaled
     weights and one affine map, and joints and stop come from one matrix product and one tanh (the stop
     logit's part from z is computed once, into the product's per-row bias). Each step's row (joints,
-    tanh of half the stop logit) is fed back whole; its stop column has zero input weight. The parity
+    tanh of half the stop logit) is fed back whole; its stop column has zero input weight. With the arm
+    gate the initial state reads the image too and the row's joints are gated as in the model. The parity
     test holds it to the model."""
 
     weight: torch.Tensor  # (J + 1 + I + U, 4U): the cell's weights for (row, image, h), gates i, f, o halved
@@ -124,10 +125,14 @@ class _ActionDecoder(nn.Module):
 
     def forward(self, z: torch.Tensor, start: torch.Tensor, image: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         steps, units, joints = self.m.cfg.max_steps, self.m.cfg.units, self.m.cfg.n_joints
-        h, c = self.m.action.init_state(z)
+        a = self.m.action
+        h, c = a.init_state(z, image)
         head_bias = torch.addmm(self.head_bias, z, self.stop_z)  # (B, J + 1), the same at every step
-        row = torch.cat([start, torch.zeros_like(start[:, :1])], dim=1)  # stop probability 0.5, unused
-        rows = [row]
+        first = torch.cat([start, torch.zeros_like(start[:, :1])], dim=1)  # stop probability 0.5, unused
+        if a.arm is not None:  # the arm gate, on the joints' columns; the stop column passes (gate 1, start 0)
+            arm = torch.softmax(a.arm(h), dim=1)[:, ARM_OF_JOINT]
+            gate = torch.cat([arm, torch.ones_like(arm[:, :1])], dim=1)
+        row, rows = first, [first]
         for _ in range(1, steps):
             gates = (
                 torch.addmm(self.bias, torch.cat([row, image, h], dim=1), self.weight).tanh() * self.scale + self.shift
@@ -136,6 +141,8 @@ class _ActionDecoder(nn.Module):
             c = f * c + i * g
             h = o * c.tanh()
             row = torch.addmm(head_bias, h, self.head_weight).tanh()
+            if a.arm is not None:
+                row = first + gate * (row - first)
             rows.append(row)
         out = torch.cat(rows, dim=1).reshape(-1, steps, joints + 1)
         return out[:, :, :joints], out[:, :, joints] * 0.5 + 0.5

@@ -1,5 +1,6 @@
 """The training objective: description cross-entropy, joint MSE, end-of-action BCE, and the binding loss (Eq. 3);
-optionally the joint MSE of actions decoded from descriptions (`crossed`)."""
+optionally the joint MSE of actions decoded from descriptions (`crossed`) and, with the arm gate, the arm head's
+cross-entropy (`arm`)."""
 
 from __future__ import annotations
 
@@ -9,12 +10,15 @@ import torch
 import torch.nn.functional as F
 from torch.profiler import record_function
 
+from rprae_rt import nao
 from rprae_train.config import LossWeights, Unpaired
-from rprae_train.model import BOS_EOS_ID, RPRAE
+from rprae_train.model import ARMS, BOS_EOS_ID, RPRAE
 from rprae_train.synonyms import GROUPS, TOKENS, WORDS, group_of
 
 # token id -> its synonym group's index (BOS/EOS: -1)
 _GROUP_ID = torch.tensor([list(GROUPS).index(group_of(w)) for w in WORDS] + [-1] * (len(TOKENS) - len(WORDS)))
+# action pattern 0..71 -> its moving arm's index into ARMS
+_ARM_ID = torch.tensor([ARMS.index(nao.movement(p)[1]) for p in range(72)])
 
 
 @dataclass
@@ -60,15 +64,32 @@ def joint_mse(joints: torch.Tensor, batch: Batch) -> torch.Tensor:
     return ((joints - batch.joints) ** 2)[rows].mean()
 
 
-def decoding(model: RPRAE, z: torch.Tensor, batch: Batch, detach_stop: bool = True) -> dict[str, torch.Tensor]:
-    """'action', the joint MSE, and 'stop', the end-of-action BCE, of the batch's actions decoded from z (B, Z)."""
+def decoding(
+    model: RPRAE, z: torch.Tensor, batch: Batch, detach_stop: bool = True, z_dsc: torch.Tensor | None = None
+) -> dict[str, torch.Tensor]:
+    """'action', the joint MSE, and 'stop', the end-of-action BCE, of the batch's actions decoded from z (B, Z);
+    with the arm gate also 'arm', the arm head's cross-entropy against each pattern's moving arm, from z and
+    (averaged with it) from the descriptions' `z_dsc` (B, Z), read detached."""
     steps = batch.joints.shape[1]
     joints, stop_logits = model.action.decode(z, batch.joints[:, 0], batch.image, steps, detach_stop)
     t = torch.arange(1, steps, device=joints.device)[None, :]
-    return {
+    out = {
         "action": joint_mse(joints, batch),
         "stop": F.binary_cross_entropy_with_logits(stop_logits[:, 1:], (t >= batch.lengths[:, None] - 1).float()),
     }
+    if model.cfg.arm_gate:
+        out["arm"] = arm_loss(model, [z] if z_dsc is None else [z, z_dsc.detach()], batch)
+    return out
+
+
+def arm_loss(model: RPRAE, zs: list[torch.Tensor], batch: Batch) -> torch.Tensor:
+    """The arm head's cross-entropy against each pattern's moving arm, averaged over the latents `zs` (each (B, Z)).
+
+    From the action's z alone the head may learn the arm from z, which the action encoder gets from the joints;
+    a description's z does not hold it ("push red" is one description on either side), so from that z the head
+    must read the colour's side from the image, which is what acting a description needs."""
+    arm = _ARM_ID.to(batch.pattern.device)[batch.pattern]
+    return torch.stack([F.cross_entropy(model.action.arm_logits(z, batch.image), arm) for z in zs]).mean()
 
 
 def compute(
@@ -100,7 +121,7 @@ def compute(
     with record_function("action forward"), torch.set_grad_enabled(action and torch.is_grad_enabled()):
         z_act = model.action.encode(batch.joints, batch.image, batch.lengths)
         if action:
-            out.update(decoding(model, z_act, batch, detach_stop))
+            out.update(decoding(model, z_act, batch, detach_stop, z_dsc))
             if weights.crossed:  # the decoder must then read the arm from the image: a description cannot tell it
                 crossed, _ = model.action.decode(z_dsc, batch.joints[:, 0], batch.image, batch.joints.shape[1])
                 out["crossed"] = joint_mse(crossed, batch)

@@ -9,7 +9,9 @@ Two recurrent autoencoders bound in one latent space:
 - the action RAE encodes joints + the initial image at every step (biLSTM)
   into z_act and decodes joints with an LSTM fed its own previous joints and
   the initial image, from the initial posture, with an end-of-action output
-  per step.
+  per step. With `ModelConfig.arm_gate` (not the paper's) its initial state is
+  a tanh layer of (z, image), a head on it gives the probability of each arm,
+  and each arm's joints move from the initial posture by that probability.
 
 The retrofit layer (3 fully connected tanh layers) maps the pre-trained
 embeddings of the 41 tokens into embodied ones; PRAE uses them unchanged.
@@ -25,12 +27,25 @@ from collections.abc import Iterable
 import torch
 from torch import nn
 
-from rprae_rt import separation
+from rprae_rt import nao, separation
+from rprae_rt.manifest import N_JOINTS
 from rprae_train.config import ModelConfig
 from rprae_train.synonyms import BOS_EOS, TOKENS, group_of, part_of_speech
 
 BOS_EOS_ID = TOKENS.index(BOS_EOS)
 DESCRIPTION_LENGTH = 5  # <BOS> verb adjective adverb <EOS>
+ARMS = ("left", "right")  # the arm head's classes
+
+
+def _arm_of_joint() -> torch.Tensor:
+    """(10,): for each joint column of a trajectory, the index into ARMS of its arm."""
+    arm = torch.empty(N_JOINTS, dtype=torch.long)
+    for i, name in enumerate(ARMS):
+        arm[nao.ARM_COLUMNS[name]] = i
+    return arm
+
+
+ARM_OF_JOINT = _arm_of_joint()
 
 
 class Retrofit(nn.Module):
@@ -82,14 +97,21 @@ class _Encoder(nn.Module):
 
 
 class _InitialState(nn.Module):
-    """z (B, Z) -> the decoder's initial (h, c), each (B, U)."""
+    """z (B, Z) -> the decoder's initial (h, c), each (B, U); with `image` > 0 features, a tanh layer of
+    (z, image (B, image)), so that the first step sees a function of both rather than their sum."""
 
-    def __init__(self, z_dim: int, units: int) -> None:
+    def __init__(self, z_dim: int, units: int, image: int = 0) -> None:
         super().__init__()
-        self.fc = nn.Linear(z_dim, 2 * units)
+        self.fc = nn.Linear(z_dim + image, 2 * units)
+        self.with_image = image > 0
 
-    def forward(self, z: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        h, c = self.fc(z).chunk(2, dim=1)
+    def forward(self, z: torch.Tensor, image: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
+        if self.with_image:
+            assert image is not None
+            state = torch.tanh(self.fc(torch.cat([z, image], dim=1)))
+        else:
+            state = self.fc(z)
+        h, c = state.chunk(2, dim=1)
         return h.contiguous(), c.contiguous()
 
 
@@ -128,14 +150,22 @@ class ActionRAE(nn.Module):
         super().__init__()
         features = cfg.n_joints + cfg.n_image
         self.encoder = _Encoder(features, cfg.units, cfg.z_dim)
-        self.init_state = _InitialState(cfg.z_dim, cfg.units)
+        self.init_state = _InitialState(cfg.z_dim, cfg.units, cfg.n_image if cfg.arm_gate else 0)
         self.decoder = nn.LSTMCell(features, cfg.units)
         self.out = nn.Linear(cfg.units, cfg.n_joints)
         self.stop = nn.Linear(cfg.units + cfg.z_dim, 1)  # reads (h, z)
+        self.arm = nn.Linear(cfg.units, len(ARMS)) if cfg.arm_gate else None  # reads the initial h
 
     def decoder_modules(self) -> list[nn.Module]:
-        """What decodes z: the initial state, the recurrence, the joints and the end-of-action heads."""
-        return [self.init_state, self.decoder, self.out, self.stop]
+        """What decodes z: the initial state, the recurrence, the joints, end-of-action and arm heads."""
+        return [self.init_state, self.decoder, self.out, self.stop, *([self.arm] if self.arm is not None else [])]
+
+    def arm_logits(self, z: torch.Tensor, image: torch.Tensor) -> torch.Tensor:
+        """z (B, Z), image (B, 10) -> (B, 2) logits of the moving arm (ARMS), from the initial h (arm gate only)."""
+        if self.arm is None:
+            raise ValueError("this model has no arm head: ModelConfig.arm_gate is off")
+        logits: torch.Tensor = self.arm(self.init_state(z, image)[0])
+        return logits
 
     def encode(self, joints: torch.Tensor, image: torch.Tensor, lengths: torch.Tensor) -> torch.Tensor:
         """joints (B, T, 10), image (B, 10) fed at every step, lengths (B,) -> z_act (B, Z)."""
@@ -151,12 +181,16 @@ class ActionRAE(nn.Module):
 
         The end-of-action head reads the decoder's state h and the latent z. With `detach_stop`, h is
         read detached: the stop loss then trains the head and, through z, the encoder, but not the
-        decoder's recurrence, which it otherwise drove to the mean of all recordings."""
-        h, c = self.init_state(z)
+        decoder's recurrence, which it otherwise drove to the mean of all recordings. With the arm gate each
+        joint is start + p(its arm) (tanh output - start), and that is what the next step is fed."""
+        h, c = self.init_state(z, image)
+        gate = None if self.arm is None else torch.softmax(self.arm(h), dim=1)[:, ARM_OF_JOINT.to(z.device)]
         prev, rows, stops = start, [start], [torch.zeros_like(start[:, 0])]
         for _ in range(1, steps):
             h, c = self.decoder(torch.cat([prev, image], dim=1), (h, c))
             prev = torch.tanh(self.out(h))
+            if gate is not None:
+                prev = start + gate * (prev - start)
             rows.append(prev)
             stops.append(self.stop(torch.cat([h.detach() if detach_stop else h, z], dim=1))[:, 0])
         return torch.stack(rows, dim=1), torch.stack(stops, dim=1)

@@ -187,10 +187,11 @@ class Trainer:
         batch = self.data.batch(self.sample())
         with torch.no_grad():
             z = self.model.action.encode(batch.joints, batch.image, batch.lengths)
+            z_dsc = self.model.encode_description(batch.words) if self.model.cfg.arm_gate else None
         if self.cfg.refit_noise:  # drawn from the saved sampler, so that a resumed refit is the same
             noise = self.rng.standard_normal(tuple(z.shape), dtype=np.float32)
             z = z + self.cfg.refit_noise * torch.from_numpy(noise).to(z.device)
-        out = losses.decoding(self.model, z, batch, self.cfg.detach_stop)
+        out = losses.decoding(self.model, z, batch, self.cfg.detach_stop, z_dsc)
         out["total"] = losses.total(out, self.cfg.loss_weights)
         assert self.opt_dec is not None
         self.opt_dec.zero_grad(set_to_none=True)
