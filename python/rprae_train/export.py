@@ -40,7 +40,7 @@ from rprae_rt.nao import Recording
 from rprae_train import checkpoint, word_encoder
 from rprae_train.embeddings import Embeddings, frequent_words
 from rprae_train.folds import Fold
-from rprae_train.model import ARM_OF_JOINT, DESCRIPTION_LENGTH, RPRAE
+from rprae_train.model import DESCRIPTION_LENGTH, RPRAE
 from rprae_train.synonyms import BOS_EOS, COLORS, PARTS_OF_SPEECH, TOKENS, WORDS, group_of
 
 OPSET = 17
@@ -130,7 +130,7 @@ class _ActionDecoder(nn.Module):
         head_bias = torch.addmm(self.head_bias, z, self.stop_z)  # (B, J + 1), the same at every step
         first = torch.cat([start, torch.zeros_like(start[:, :1])], dim=1)  # stop probability 0.5, unused
         if a.arm is not None:  # the arm gate, on the joints' columns; the stop column passes (gate 1, start 0)
-            arm = torch.softmax(a.arm(h), dim=1)[:, ARM_OF_JOINT]
+            arm = a.joint_gate(h)
             gate = torch.cat([arm, torch.ones_like(arm[:, :1])], dim=1)
         row, rows = first, [first]
         for _ in range(1, steps):

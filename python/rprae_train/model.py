@@ -167,6 +167,11 @@ class ActionRAE(nn.Module):
         logits: torch.Tensor = self.arm(self.init_state(z, image)[0])
         return logits
 
+    def joint_gate(self, h: torch.Tensor) -> torch.Tensor:
+        """The initial h (B, U) -> (B, 10): for each joint, the arm head's probability of its arm (arm gate only)."""
+        assert self.arm is not None
+        return torch.softmax(self.arm(h), dim=1)[:, ARM_OF_JOINT.to(h.device)]
+
     def encode(self, joints: torch.Tensor, image: torch.Tensor, lengths: torch.Tensor) -> torch.Tensor:
         """joints (B, T, 10), image (B, 10) fed at every step, lengths (B,) -> z_act (B, Z)."""
         x = torch.cat([joints, image[:, None, :].expand(-1, joints.shape[1], -1)], dim=2)
@@ -184,7 +189,7 @@ class ActionRAE(nn.Module):
         decoder's recurrence, which it otherwise drove to the mean of all recordings. With the arm gate each
         joint is start + p(its arm) (tanh output - start), and that is what the next step is fed."""
         h, c = self.init_state(z, image)
-        gate = None if self.arm is None else torch.softmax(self.arm(h), dim=1)[:, ARM_OF_JOINT.to(z.device)]
+        gate = None if self.arm is None else self.joint_gate(h)
         prev, rows, stops = start, [start], [torch.zeros_like(start[:, 0])]
         for _ in range(1, steps):
             h, c = self.decoder(torch.cat([prev, image], dim=1), (h, c))
