@@ -419,6 +419,18 @@ def test_the_protocol_says_when_the_action_decoder_was_refitted():
     assert "noise" not in said("cpu-meaning-refit").split("alone for")[1].split(";")[0]
 
 
+def test_the_protocol_says_when_the_action_decoder_gates_the_arms():
+    from rprae_train import report
+
+    def said(preset: str) -> str:
+        return report._arm_gate(
+            report.Context(plan.Settings(Path("data"), Path("out"), preset=preset), [], {}, {}, 1, 0.0, {})
+        )
+
+    assert said("cpu-refit") == ""
+    assert "an arm head on it gates each arm" in said("cpu-refit-arm") and "loss weight 1;" in said("cpu-refit-arm")
+
+
 def test_the_protocol_states_the_refit_noise_and_weight_decay(monkeypatch):
     from rprae_train import config, report
 

@@ -346,7 +346,7 @@ def _protocol(ctx: Context) -> str:
             f"trained on the sequence mask; the binding loss is averaged over the batch, and {_unpaired(ctx)} "
             "are not treated as unpaired; the embeddings are GloVe 6B 50d or word vectors of a sentence encoder, "
             "not the paper's word2vec 300d (GoogleNews), which cannot be obtained here;"
-            f"{_stop_and_clip(ctx)} the `{ctx.settings.preset}` preset{size};{_recipe(ctx)}{_noise(ctx)} "
+            f"{_stop_and_clip(ctx)}{_arm_gate(ctx)} the `{ctx.settings.preset}` preset{size};{_recipe(ctx)}{_noise(ctx)} "
             f"{_over(ctx)}.",
         ]
     )
@@ -389,6 +389,22 @@ def _stop_and_clip(ctx: Context) -> str:
             "(`TrainConfig.decoder_refit`; not the paper's);"
         )
     return "".join(parts)
+
+
+def _arm_gate(ctx: Context) -> str:
+    """The arm gate, when the preset's action decoder has it (both models': it is the decoder's)."""
+    from rprae_train import config
+
+    p = config.PRESETS[ctx.settings.preset]
+    if not p.model.arm_gate:
+        return ""
+    return (
+        " the action decoder's initial state reads the latent and the initial image, and an arm head on it gates "
+        "each arm: an arm's joints move from the initial posture by the head's probability of that arm, the head "
+        "trained by cross-entropy against each pattern's moving arm, read from the action's latent and from the "
+        f"description's (`ModelConfig.arm_gate`, loss weight {p.train.loss_weights.arm:g}; not the paper's "
+        "architecture);"
+    )
 
 
 def _recipe(ctx: Context) -> str:
