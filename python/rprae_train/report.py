@@ -346,7 +346,8 @@ def _protocol(ctx: Context) -> str:
             f"trained on the sequence mask; the binding loss is averaged over the batch, and {_unpaired(ctx)} "
             "are not treated as unpaired; the embeddings are GloVe 6B 50d or word vectors of a sentence encoder, "
             "not the paper's word2vec 300d (GoogleNews), which cannot be obtained here;"
-            f"{_stop_and_clip(ctx)}{_arm_gate(ctx)} the `{ctx.settings.preset}` preset{size};{_recipe(ctx)}{_noise(ctx)} "
+            f"{_stop_and_clip(ctx)}{_arm_gate(ctx)} the `{ctx.settings.preset}` preset{size};"
+            f"{_recipe(ctx)}{_noise(ctx)} "
             f"{_over(ctx)}.",
         ]
     )
