@@ -83,7 +83,8 @@ def run_all(runs: list[RunSpec], settings: Settings, jobs: int, *, progress: boo
         pending = set(futures)
         while True:
             running = sorted({futures[f].fold for f in pending})
-            bar.update(reached(settings, runs, per_run) - bar.n)
+            # a resumed run's log drops the iterations its checkpoint lacks: the bar waits rather than going back
+            bar.update(max(0, reached(settings, runs, per_run) - bar.n))
             bar.set_postfix_str(f"{len(done)}/{len(runs)} runs done" + (f", folds {running} left" if running else ""))
             bar.refresh()
             if not pending:
