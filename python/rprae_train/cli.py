@@ -520,19 +520,34 @@ def register_set_threshold(sub: Any) -> None:
     )
     p.add_argument("bundle", help="the bundle folder whose manifest gets the threshold")
     p.add_argument(
-        "--from", dest="folds", nargs="+", required=True, help="bundle folders of the same recipe on folds 1-5"
+        "--from",
+        dest="folds",
+        nargs="+",
+        required=True,
+        help="the same recipe on folds 1-5: bundle folders, or the runs' evaluation.json files (rprae reproduce's)",
     )
     p.set_defaults(run=_needs_training_tools(set_threshold_command))
 
 
 def set_threshold_command(args: argparse.Namespace) -> int:
-    import rprae_rt
-    from rprae_rt.manifest import Refusal
-    from rprae_train import refusal
+    import json
 
+    import rprae_rt
+    from rprae_rt.bundle import read_manifest
+    from rprae_rt.manifest import Refusal
+    from rprae_train import refusal, results
+
+    target = read_manifest(Path(args.bundle) / "manifest.json").training
     samples = []
-    for folder in args.folds:
-        samples += refusal.held_out(rprae_rt.load(folder))  # refuses a bundle that held no word out
+    for source in map(Path, args.folds):
+        if source.is_file():
+            result = results.check(json.loads(source.read_text()), str(source))
+            refusal.same_recipe(target, result["run"], str(source))
+            samples += refusal.evaluated(result, str(source))
+        else:
+            model = rprae_rt.load(source)
+            refusal.same_recipe(target, model.manifest.training, str(source))
+            samples += refusal.held_out(model)  # refuses a bundle that held no word out
     threshold, chosen_on = refusal.choose(samples)
     refusal.set_threshold(Path(args.bundle), Refusal(threshold, chosen_on))
     print(f"{args.bundle}: refusal threshold {threshold:.4f} ({chosen_on})")

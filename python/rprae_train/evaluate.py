@@ -276,20 +276,24 @@ def collapsed(model: RPRAE, fold: Fold) -> dict[str, list[float]]:
 
 
 def grounding(model: RPRAE, fold: Fold) -> list[Grounding]:
-    """Each held-out word's nearest trained word and cosine, pre-trained and as the description RAE sees it."""
+    """Each held-out word's nearest trained word and cosine, pre-trained and as the description RAE sees it, and
+    `centred`: as rprae_rt reads it (Model.ground: retrofitted, the trained words' mean removed), the similarity
+    a bundle's refusal threshold is chosen on (rprae_train.refusal)."""
     import torch
 
-    from rprae_train.synonyms import group_of
+    from rprae_train.synonyms import TOKENS, group_of
 
     trained = fold.trained_words
     with torch.no_grad():
         tables = {"pretrained": model.token_vectors.numpy(), "retrofitted": model.token_table().numpy()}
+    centre = tables["retrofitted"][[TOKENS.index(t) for t in trained]].mean(axis=0)
     return [
         {
             "word": w,
             "group": group_of(w),
             "pretrained": nearest_trained(tables["pretrained"], w, trained),
             "retrofitted": nearest_trained(tables["retrofitted"], w, trained),
+            "centred": nearest_trained(tables["retrofitted"] - centre, w, trained),
         }
         for w in sorted(fold.unseen)
     ]
@@ -299,7 +303,7 @@ def nearest_trained(table: np.ndarray, word: str, trained: Sequence[str]) -> Nea
     """`word`'s nearest word of `trained` by cosine in `table` (one row per token of TOKENS)."""
     from rprae_train.synonyms import TOKENS
 
-    unit = table / np.linalg.norm(table, axis=1, keepdims=True)
+    unit = table / np.maximum(np.linalg.norm(table, axis=1, keepdims=True), 1e-12)
     sims = unit[[TOKENS.index(t) for t in trained]] @ unit[TOKENS.index(word)]
     return {"nearest": trained[int(sims.argmax())], "cosine": float(sims.max())}
 

@@ -1,7 +1,9 @@
 """A bundle's refusal threshold, chosen on the Table I words that models of the same recipe never saw.
 
 Each fold's bundle grounds its held-out words by their nearest trained word (the synonym table would give
-their group, so it is not asked); a grounding is right when that word is of the held-out word's group. The
+their group, so it is not asked); a grounding is right when that word is of the held-out word's group. A fold
+run's evaluation.json holds the same grounding (its `centred` reading), so a reproduction folder that keeps only
+its evaluations still sets a threshold. The
 threshold is the similarity that keeps the most right groundings and refuses the most wrong ones (the
 largest sum of both shares, Youden's J; of equal ones the lowest, which acts more), halfway between two
 observed similarities.
@@ -12,11 +14,13 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from rprae_rt.bundle import read_manifest
 from rprae_rt.manifest import Refusal
 from rprae_rt.model import Model
 from rprae_train.export import write_manifest
+from rprae_train.results import RunResult
 
 
 @dataclass(frozen=True)
@@ -30,6 +34,42 @@ def held_out(model: Model) -> list[Sample]:
     """The synonym-table words `model` was not trained on, each grounded by its nearest trained word."""
     groups = model.manifest.groups
     return [Sample(g.word, g.similarity, groups[g.nearest] == groups[g.word]) for g in model.held_out()]
+
+
+def evaluated(result: RunResult, source: str) -> list[Sample]:
+    """The held-out words of a run's evaluation, grounded as `held_out` grounds them in the run's bundle."""
+    from rprae_train.synonyms import group_of
+
+    if not result["grounding"]:
+        raise ValueError(f"{source}: its run held no word out")
+    older = [g["word"] for g in result["grounding"] if "centred" not in g]
+    if older:
+        raise ValueError(
+            f"{source}: an older evaluation, whose grounding of {', '.join(older)} lacks the 'centred' reading: "
+            "delete it to evaluate the run's checkpoint again, or pass the run's exported bundle"
+        )
+    return [
+        Sample(g["word"], g["centred"]["cosine"], group_of(g["centred"]["nearest"]) == g["group"])
+        for g in result["grounding"]
+    ]
+
+
+def same_recipe(target: dict[str, Any], source: dict[str, Any], where: str) -> None:
+    """ValueError naming `where` when the run record `source` is not of the target bundle's recipe."""
+    differ = [k for k in RECIPE if _recipe_part(target, k) != _recipe_part(source, k)]
+    if differ:
+        raise ValueError(
+            f"{where}: not of the bundle's recipe: "
+            + ", ".join(f"{k} {_recipe_part(source, k)!r}, not {_recipe_part(target, k)!r}" for k in differ)
+        )
+
+
+RECIPE = ("preset", "model", "embeddings")
+
+
+def _recipe_part(record: dict[str, Any], key: str) -> Any:
+    value = record.get(key)
+    return value.get("name") if isinstance(value, dict) else value
 
 
 def choose(samples: list[Sample]) -> tuple[float, str]:

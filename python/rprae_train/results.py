@@ -7,7 +7,7 @@ evaluation.json before a report reads it.
 
 from __future__ import annotations
 
-from typing import Any, TypedDict, cast
+from typing import Any, NotRequired, TypedDict, cast
 
 N_UNSEEN = ("0", "1", "2", "3")
 SPLITS = ("train", "test")
@@ -58,6 +58,7 @@ class Grounding(TypedDict):
     group: str
     pretrained: Nearest
     retrofitted: Nearest
+    centred: NotRequired[Nearest]  # as rprae_rt reads it (older evaluations lack it)
 
 
 class Evaluation(TypedDict):
