@@ -92,3 +92,15 @@ def test_set_threshold_reads_the_runs_evaluations(reproduction, tiny_bundle, tmp
     evaluation.write_text(json.dumps(result))
     res = subprocess.run(rprae, capture_output=True, text=True)
     assert res.returncode == 2 and f"{evaluation}: not of the bundle's recipe: preset 'cpu'" in res.stderr
+
+
+@pytest.mark.nao
+def test_set_threshold_names_a_source_that_is_not_json(tiny_bundle, tmp_path):
+    import subprocess
+    import sys
+
+    bad = tmp_path / "evaluation.json"
+    bad.write_text("{")
+    rprae = [sys.executable, "-m", "rprae_rt.cli", "set-threshold", str(tiny_bundle[1]), "--from", str(bad)]
+    res = subprocess.run(rprae, capture_output=True, text=True)
+    assert res.returncode == 2 and f"{bad}: not an evaluation.json" in res.stderr and "Traceback" not in res.stderr

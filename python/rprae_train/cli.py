@@ -541,7 +541,10 @@ def set_threshold_command(args: argparse.Namespace) -> int:
     samples = []
     for source in map(Path, args.folds):
         if source.is_file():
-            result = results.check(json.loads(source.read_text()), str(source))
+            try:
+                result = results.check(json.loads(source.read_text()), str(source))
+            except json.JSONDecodeError as e:
+                raise ValueError(f"{source}: not an evaluation.json ({e})") from None
             refusal.same_recipe(target, result["run"], str(source))
             samples += refusal.evaluated(result, str(source))
         else:
