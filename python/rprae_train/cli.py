@@ -530,27 +530,12 @@ def register_set_threshold(sub: Any) -> None:
 
 
 def set_threshold_command(args: argparse.Namespace) -> int:
-    import json
-
-    import rprae_rt
     from rprae_rt.bundle import read_manifest
     from rprae_rt.manifest import Refusal
-    from rprae_train import refusal, results
+    from rprae_train import refusal
 
     target = read_manifest(Path(args.bundle) / "manifest.json").training
-    samples = []
-    for source in map(Path, args.folds):
-        if source.is_file():
-            try:
-                result = results.check(json.loads(source.read_text()), str(source))
-            except json.JSONDecodeError as e:
-                raise ValueError(f"{source}: not an evaluation.json ({e})") from None
-            refusal.same_recipe(target, result["run"], str(source))
-            samples += refusal.evaluated(result, str(source))
-        else:
-            model = rprae_rt.load(source)
-            refusal.same_recipe(target, model.manifest.training, str(source))
-            samples += refusal.held_out(model)  # refuses a bundle that held no word out
+    samples = [s for source in args.folds for s in refusal.samples(Path(source), target)]
     threshold, chosen_on = refusal.choose(samples)
     refusal.set_threshold(Path(args.bundle), Refusal(threshold, chosen_on))
     print(f"{args.bundle}: refusal threshold {threshold:.4f} ({chosen_on})")

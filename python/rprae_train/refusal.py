@@ -16,9 +16,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import rprae_rt
 from rprae_rt.bundle import read_manifest
 from rprae_rt.manifest import Refusal
 from rprae_rt.model import Model
+from rprae_train import results
 from rprae_train.export import write_manifest
 from rprae_train.results import RunResult
 
@@ -34,6 +36,21 @@ def held_out(model: Model) -> list[Sample]:
     """The synonym-table words `model` was not trained on, each grounded by its nearest trained word."""
     groups = model.manifest.groups
     return [Sample(g.word, g.similarity, groups[g.nearest] == groups[g.word]) for g in model.held_out()]
+
+
+RECIPE = ("preset", "model", "embeddings")  # what makes two runs one recipe, whatever their fold and seed
+
+
+def samples(source: Path, target: dict[str, Any]) -> list[Sample]:
+    """The held-out words of `source`, a fold's bundle folder or its run's evaluation.json, refused unless of
+    the recipe of the run record `target` (the bundle whose threshold is chosen)."""
+    if source.is_file():
+        result = results.read(source)
+        same_recipe(target, result["run"], str(source))
+        return evaluated(result, str(source))
+    model = rprae_rt.load(source)
+    same_recipe(target, model.manifest.training, str(source))
+    return held_out(model)  # refuses a bundle that held no word out
 
 
 def evaluated(result: RunResult, source: str) -> list[Sample]:
@@ -62,9 +79,6 @@ def same_recipe(target: dict[str, Any], source: dict[str, Any], where: str) -> N
             f"{where}: not of the bundle's recipe: "
             + ", ".join(f"{k} {_recipe_part(source, k)!r}, not {_recipe_part(target, k)!r}" for k in differ)
         )
-
-
-RECIPE = ("preset", "model", "embeddings")
 
 
 def _recipe_part(record: dict[str, Any], key: str) -> Any:

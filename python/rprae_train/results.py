@@ -7,6 +7,8 @@ evaluation.json before a report reads it.
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
 from typing import Any, NotRequired, TypedDict, cast
 
 N_UNSEEN = ("0", "1", "2", "3")
@@ -89,6 +91,15 @@ class RunResult(CheckpointEvaluation):
 
 # Fields added after evaluations were first committed: a report shows them where its runs have them.
 OPTIONAL = ("test_by_pattern", "collapsed")
+
+
+def read(path: Path) -> RunResult:
+    """The evaluation.json at `path`, checked; ValueError names the file when it is not JSON or lacks a field."""
+    try:
+        d = json.loads(path.read_text())
+    except json.JSONDecodeError as e:
+        raise ValueError(f"{path}: not an evaluation.json ({e})") from None
+    return check(d, str(path))
 
 
 def check(d: Any, source: str) -> RunResult:

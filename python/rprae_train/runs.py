@@ -27,7 +27,7 @@ def execute(spec: RunSpec, settings: Settings, sequences: list[Recording] | None
     folder = settings.folder(spec)
     done = folder / EVALUATION
     if done.is_file():
-        return same_recipe(results.check(json.loads(done.read_text()), str(done)), spec, settings, str(done))
+        return same_recipe(results.read(done), spec, settings, str(done))
     if sequences is None:
         sequences = nao.load(settings.data)
     emb = embeddings.load(spec.embeddings)
