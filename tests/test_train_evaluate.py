@@ -101,9 +101,12 @@ def test_replaying_the_paired_recording_scores_perfectly(subset):
     }
     assert {c.n_unseen for c in e2} == {0, 1, 2, 3}
     assert set(evaluate.by_parts_of_speech(e2).values()) == {1.0}
-    per_word = evaluate.by_unseen_word(e2, fold)
+    per_word = evaluate.by_unseen_word(e2, subset, fold)
     assert set(per_word) == {"drag", "shove", "glide", "reddish", "greenish", "yellowish", "leisurely", "speedily"}
     assert per_word["drag"]["cases"] == 24 * 25  # 24 pull patterns x 5 x 5 other words
+    assert per_word["drag"]["verb"] == per_word["drag"]["arm"] == 1.0
+    assert per_word["drag"]["acted_as"] == {"push": 0.0, "pull": 1.0, "slide": 0.0}
+    assert per_word["reddish"]["acted_as"] == pytest.approx({"push": 1 / 3, "pull": 1 / 3, "slide": 1 / 3})
 
 
 @pytest.mark.nao
@@ -122,6 +125,23 @@ def test_by_pattern_tells_the_wrong_arm_from_the_wrong_verb_and_speed(subset):
     assert set(right) == set(wrong) == {str(s.pattern) for s in test} and len(right) == 18
     assert all(r == {"cases": 64.0, "verb": 1.0, "arm": 1.0, "speed": 1.0, "proxy": 1.0} for r in right.values())
     assert all(w == {"cases": 64.0, "verb": 1.0, "arm": 0.0, "speed": 1.0, "proxy": 0.0} for w in wrong.values())
+
+
+@pytest.mark.nao
+def test_by_unseen_word_names_the_verb_a_held_out_verb_was_acted_as(subset):
+    """An agent that acts every command as the next verb (push -> pull -> slide -> push), arm and speed kept."""
+
+    class NextVerbAgent(ReplayAgent):
+        def act(self, words, images, starts):
+            by_pattern = {s.pattern: s for s in subset}
+            nexts = [(p := self.by_image[im.tobytes()].pattern) - p % 3 + (p % 3 + 1) % 3 for im in images]
+            return [by_pattern[n].joints for n in nexts]
+
+    fold = Fold(2)
+    per_word = evaluate.by_unseen_word(evaluate.experiment2(NextVerbAgent(subset), subset, fold), subset, fold)
+    drag = per_word["drag"]  # a pull verb
+    assert drag["acted_as"] == {"push": 0.0, "pull": 0.0, "slide": 1.0}
+    assert (drag["verb"], drag["arm"], drag["speed"], drag["proxy"]) == (0.0, 1.0, 1.0, 0.0)
 
 
 @pytest.mark.nao

@@ -108,6 +108,36 @@ def test_render_formats_stored_results_and_reads_no_data_or_checkpoint(reproduct
     assert "| rPRAE, glove-6b-50d | 0 | 1 |" in per_seed and "| rPRAE, glove-6b-50d | 1 | 1 |" in per_seed
 
 
+def test_the_per_word_table_names_what_a_lost_verb_was_acted_as(reproduction, tmp_path):
+    from rprae_train import report, results
+    from rprae_train.plan import Settings, plan
+
+    runs = plan(["glove-6b-50d"], [4], "glove-6b-50d")
+    done = {
+        r.name: results.check(json.loads((reproduction / "runs" / r.name / "evaluation.json").read_text()), r.name)
+        for r in runs
+    }
+    rprae = runs[0].name
+    done[rprae] = json.loads(json.dumps(done[rprae]))
+    words = done[rprae]["test_by_unseen_word"]
+    words["yank"]["acted_as"] = {"push": 0.75, "pull": 0.25, "slide": 0.0}  # a pull verb acted as a push
+    words["jostle"]["acted_as"] = {"push": 0.5, "pull": 0.25, "slide": 0.25}  # a push verb acted right
+    distances = {"same pattern": 1.0, "other speed": 2.0, "other": 3.0}
+    table = report.render(report.Context(Settings(tmp_path, tmp_path, "tiny"), runs, done, {}, 2, 60.0, distances))
+    header, *rows = [
+        line
+        for line in table.split("## Per held-out word", 1)[1].split("\n## ")[0].splitlines()
+        if line.startswith("| ")
+    ]
+    column = header.split(" | ").index("rPRAE, glove-6b-50d")
+    cell = {r.split(" | ")[0].strip("| "): r.split(" | ")[column] for r in rows}
+    assert cell["yank"].endswith(", as push 75%")
+    assert ", as" not in cell["jostle"] and ", as" not in cell["amber"]  # a colour's actions are every verb
+    del words["yank"]["acted_as"]  # an evaluation written before acted_as: nothing said
+    table = report.render(report.Context(Settings(tmp_path, tmp_path, "tiny"), runs, done, {}, 2, 60.0, distances))
+    assert ", as push 75%" not in table
+
+
 def test_the_report_names_runs_trained_on_different_tables_of_the_same_embeddings(reproduction, tmp_path):
     from rprae_train import report, results
     from rprae_train.plan import Settings, plan

@@ -284,8 +284,8 @@ def evaluate_command(args: argparse.Namespace) -> int:
         )
     words = result["test_by_unseen_word"]
     print(
-        "per held-out word on test actions (speed / proxy): "
-        + ", ".join(f"{w} {r['speed']:.0%}/{r['proxy']:.0%}" for w, r in words.items())
+        "per held-out word on test actions (speed / proxy; verb / arm right): "
+        + ", ".join(f"{w} {r['speed']:.0%}/{r['proxy']:.0%}; {r['verb']:.0%}/{r['arm']:.0%}" for w, r in words.items())
     )
     if args.json:
         write_text(Path(args.json), json.dumps(result, indent=2))

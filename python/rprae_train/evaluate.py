@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Protocol
 import numpy as np
 
 from rprae_rt import dtw
-from rprae_rt.nao import Recording, movement
+from rprae_rt.nao import VERBS, Recording, movement
 from rprae_train import metrics
 from rprae_train.folds import Description, Fold
 from rprae_train.results import (
@@ -206,15 +206,24 @@ def by_parts_of_speech(cases: list[ActCase]) -> dict[str, float]:
     return {name: rate([c.achieved for c in cases if c.unseen == key]) for key, name in PARTS.items()}
 
 
-def by_unseen_word(cases: list[ActCase], fold: Fold) -> dict[str, WordScores]:
-    """For each held-out word, Metrics 2 and 3 over the descriptions that contain it."""
+def by_unseen_word(cases: list[ActCase], sequences: list[Recording], fold: Fold) -> dict[str, WordScores]:
+    """For each held-out word, over the descriptions that contain it: Metrics 2 and 3, the instructed verb and arm
+    right, and what verb the actions were (see WordScores)."""
     out: dict[str, WordScores] = {}
     for word in sorted(fold.unseen):
         cs = [c for c in cases if word in c.description]
+        acted = [movement(c.nearest)[:2] for c in cs]
+        wanted = [
+            (s.verb, metrics.instructed_arm(s.color, s.left_color, s.right_color))
+            for s in (sequences[c.index] for c in cs)
+        ]
         out[word] = {
             "cases": float(len(cs)),
             "speed": rate([c.speed_success for c in cs]),
             "proxy": rate([c.achieved for c in cs]),
+            "verb": rate([a[0] == w[0] for a, w in zip(acted, wanted)]),
+            "arm": rate([a[1] == w[1] for a, w in zip(acted, wanted)]),
+            "acted_as": {v: rate([a[0] == v for a in acted]) for v in VERBS},
         }
     return out
 
@@ -250,7 +259,7 @@ def report(agent: Agent, sequences: list[Recording], fold: Fold) -> Evaluation:
         "summary": summary(sequences, e1, e2, re),
         "reenact": _reenact_summary(re),
         "by_parts_of_speech": {sp: by_parts_of_speech([c for c in e2 if split[c.index] == sp]) for sp in SPLITS},
-        "test_by_unseen_word": by_unseen_word([c for c in e2 if split[c.index] == "test"], fold),
+        "test_by_unseen_word": by_unseen_word([c for c in e2 if split[c.index] == "test"], sequences, fold),
         "test_by_pattern": by_pattern([c for c in e2 if split[c.index] == "test"], sequences),
     }
 

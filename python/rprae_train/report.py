@@ -16,10 +16,11 @@ from typing import Any
 
 import numpy as np
 
+from rprae_rt.nao import VERBS
 from rprae_rt.separation import COLLAPSE_MARGIN, COLLAPSE_RATIO, describe_collapse
 from rprae_train import paper
 from rprae_train.plan import Backend, RunSpec, Settings, other_schedule
-from rprae_train.results import N_UNSEEN, RunResult
+from rprae_train.results import N_UNSEEN, RunResult, WordScores
 
 Pick = Callable[[RunResult], float]
 LABELS = {
@@ -682,14 +683,29 @@ def _per_word(ctx: Context) -> str:
             speed, proxy = (
                 (float(np.mean([c[k] for c in found])) for k in ("speed", "proxy")) if found else (float("nan"),) * 2
             )
-            cells.append(f"{100 * speed:.0f} / {100 * proxy:.0f}" if found else "–")
+            cells.append(f"{100 * speed:.0f} / {100 * proxy:.0f}{_acted_as(w, found)}" if found else "–")
         rows.append([w, str(fold), *cells])
     header = ["held-out word", "fold", *(_name(label, e) for label, e in _groups(ctx))]
     return (
         "## Per held-out word\n\nSpeed success / proxy (%) on test actions over the descriptions "
         "that contain the word, "
-        "from the fold that held it out (mean over seeds where there are several):\n\n" + _table(header, rows)
+        "from the fold that held it out (mean over seeds where there are several); "
+        "a held-out verb acted mostly as another verb names it (the DTW-nearest recordings' verb, "
+        "share of the descriptions):\n\n" + _table(header, rows)
     )
+
+
+def _acted_as(word: str, found: list[WordScores]) -> str:
+    """', as slide 100%' where a held-out verb's actions were mostly another verb; '' otherwise, and where an
+    evaluation predates `acted_as`."""
+    from rprae_train.synonyms import group_of
+
+    own = group_of(word)
+    if own not in VERBS or not all("acted_as" in f for f in found):
+        return ""
+    shares = {v: float(np.mean([f["acted_as"][v] for f in found])) for v in VERBS}
+    most = max(shares, key=lambda v: shares[v])
+    return "" if most == own else f", as {most} {100 * shares[most]:.0f}%"
 
 
 def _grounding(ctx: Context) -> str:

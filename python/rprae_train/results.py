@@ -34,9 +34,16 @@ class SplitSummary(TypedDict):
 
 
 class WordScores(TypedDict):
+    """How the descriptions holding a held-out word were acted: Metrics 2 and 3, and (evaluations since 2026-12-18 u)
+    how often the DTW-nearest recording has the instructed verb and arm, and each verb's share of those recordings:
+    what a lost verb was acted as."""
+
     cases: float
     speed: float
     proxy: float
+    verb: NotRequired[float]
+    arm: NotRequired[float]
+    acted_as: NotRequired[dict[str, float]]  # verb -> share of the cases
 
 
 class PatternScores(TypedDict):
