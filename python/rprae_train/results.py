@@ -34,9 +34,9 @@ class SplitSummary(TypedDict):
 
 
 class WordScores(TypedDict):
-    """How the descriptions holding a held-out word were acted: Metrics 2 and 3, and (evaluations since 2026-12-18 u)
-    how often the DTW-nearest recording has the instructed verb and arm, and each verb's share of those recordings:
-    what a lost verb was acted as."""
+    """How the descriptions holding a held-out word were acted: Metrics 2 and 3, how often the DTW-nearest recording
+    has the instructed verb and arm, and each verb's share of those recordings (what a lost verb was acted as).
+    Evaluations written before the last three existed lack them (experiments/reevaluate.py adds them)."""
 
     cases: float
     speed: float
