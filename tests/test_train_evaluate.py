@@ -101,7 +101,7 @@ def test_replaying_the_paired_recording_scores_perfectly(subset):
     }
     assert {c.n_unseen for c in e2} == {0, 1, 2, 3}
     assert set(evaluate.by_parts_of_speech(e2).values()) == {1.0}
-    per_word = evaluate.by_unseen_word(e2, subset, fold)
+    per_word = evaluate.by_unseen_word(e2, fold)
     assert set(per_word) == {"drag", "shove", "glide", "reddish", "greenish", "yellowish", "leisurely", "speedily"}
     assert per_word["drag"]["cases"] == 24 * 25  # 24 pull patterns x 5 x 5 other words
     assert per_word["drag"]["verb"] == per_word["drag"]["arm"] == 1.0
@@ -138,7 +138,7 @@ def test_by_unseen_word_names_the_verb_a_held_out_verb_was_acted_as(subset):
             return [by_pattern[n].joints for n in nexts]
 
     fold = Fold(2)
-    per_word = evaluate.by_unseen_word(evaluate.experiment2(NextVerbAgent(subset), subset, fold), subset, fold)
+    per_word = evaluate.by_unseen_word(evaluate.experiment2(NextVerbAgent(subset), subset, fold), fold)
     drag = per_word["drag"]  # a pull verb
     assert drag["acted_as"] == {"push": 0.0, "pull": 0.0, "slide": 1.0}
     assert (drag["verb"], drag["arm"], drag["speed"], drag["proxy"]) == (0.0, 1.0, 1.0, 0.0)

@@ -69,6 +69,8 @@ class ActCase:
     dtw: float
     speed_success: bool
     achieved: bool  # Metric 3's proxy
+    verb_right: bool  # the DTW-nearest recording has the instructed verb
+    arm_right: bool  # ... and the arm on the instructed color's side
     still: float  # how far the arm that should stay still moves (metrics.still_arm_motion)
     nearest: int  # the pattern of the DTW-nearest recording
 
@@ -115,6 +117,7 @@ def experiment2(agent: Agent, sequences: list[Recording], fold: Fold, batch: int
         nearest = metrics.nearest_patterns(generated, recordings, patterns)
         for (i, d), s, g, score, near in zip(chunk, seqs, generated, scores, nearest):
             arm = metrics.instructed_arm(s.color, s.left_color, s.right_color)
+            verb_acted, arm_acted, _ = movement(int(near))
             out.append(
                 ActCase(
                     i,
@@ -124,6 +127,8 @@ def experiment2(agent: Agent, sequences: list[Recording], fold: Fold, batch: int
                     float(score),
                     metrics.speed_success(len(g), s.speed),
                     metrics.proxy_achieved(int(near), len(g), s.verb, arm, s.speed),
+                    verb_acted == s.verb,
+                    arm_acted == arm,
                     metrics.still_arm_motion(g, arm),
                     int(near),
                 )
@@ -206,24 +211,19 @@ def by_parts_of_speech(cases: list[ActCase]) -> dict[str, float]:
     return {name: rate([c.achieved for c in cases if c.unseen == key]) for key, name in PARTS.items()}
 
 
-def by_unseen_word(cases: list[ActCase], sequences: list[Recording], fold: Fold) -> dict[str, WordScores]:
+def by_unseen_word(cases: list[ActCase], fold: Fold) -> dict[str, WordScores]:
     """For each held-out word, over the descriptions that contain it: Metrics 2 and 3, the instructed verb and arm
     right, and what verb the actions were (see WordScores)."""
     out: dict[str, WordScores] = {}
     for word in sorted(fold.unseen):
         cs = [c for c in cases if word in c.description]
-        acted = [movement(c.nearest)[:2] for c in cs]
-        wanted = [
-            (s.verb, metrics.instructed_arm(s.color, s.left_color, s.right_color))
-            for s in (sequences[c.index] for c in cs)
-        ]
         out[word] = {
             "cases": float(len(cs)),
             "speed": rate([c.speed_success for c in cs]),
             "proxy": rate([c.achieved for c in cs]),
-            "verb": rate([a[0] == w[0] for a, w in zip(acted, wanted)]),
-            "arm": rate([a[1] == w[1] for a, w in zip(acted, wanted)]),
-            "acted_as": {v: rate([a[0] == v for a in acted]) for v in VERBS},
+            "verb": rate([c.verb_right for c in cs]),
+            "arm": rate([c.arm_right for c in cs]),
+            "acted_as": {v: rate([movement(c.nearest)[0] == v for c in cs]) for v in VERBS},
         }
     return out
 
@@ -236,12 +236,10 @@ def by_pattern(cases: list[ActCase], sequences: list[Recording]) -> dict[str, Pa
             seen.setdefault(sequences[c.index].pattern, []).append(c)
     out: dict[str, PatternScores] = {}
     for pattern, cs in sorted(seen.items()):
-        s = sequences[cs[0].index]
-        arm = metrics.instructed_arm(s.color, s.left_color, s.right_color)
         out[str(pattern)] = {
             "cases": float(len(cs)),
-            "verb": rate([movement(c.nearest)[0] == s.verb for c in cs]),
-            "arm": rate([movement(c.nearest)[1] == arm for c in cs]),
+            "verb": rate([c.verb_right for c in cs]),
+            "arm": rate([c.arm_right for c in cs]),
             "speed": rate([c.speed_success for c in cs]),
             "proxy": rate([c.achieved for c in cs]),
         }
@@ -259,7 +257,7 @@ def report(agent: Agent, sequences: list[Recording], fold: Fold) -> Evaluation:
         "summary": summary(sequences, e1, e2, re),
         "reenact": _reenact_summary(re),
         "by_parts_of_speech": {sp: by_parts_of_speech([c for c in e2 if split[c.index] == sp]) for sp in SPLITS},
-        "test_by_unseen_word": by_unseen_word([c for c in e2 if split[c.index] == "test"], sequences, fold),
+        "test_by_unseen_word": by_unseen_word([c for c in e2 if split[c.index] == "test"], fold),
         "test_by_pattern": by_pattern([c for c in e2 if split[c.index] == "test"], sequences),
     }
 
