@@ -168,6 +168,6 @@ def test_the_retrofit_keeps_the_trained_groups_apart():
     assert within > after["between groups, same part of speech"] and within > after["between parts of speech"]
     assert set(sep) == {"pre-trained", "retrofitted"}
     for part in ("verb", "adjective", "adverb"):
-        # A collapsed run's colours: 0.97 within, 0.96 between (docs/reproduction/README.md).
+        # A collapsed run's colours: 0.97 within, 0.96 between (docs/reproduction/notebook.md).
         assert after[f"{part}s: within a group"] > after[f"{part}s: between groups"] + separation.COLLAPSE_MARGIN, part
     assert separation.collapsed(after) == {}

@@ -390,7 +390,7 @@ class TestRealData:
     def test_a_short_run_reenacts_the_recordings_it_was_trained_on(self, sequences):
         """The action autoencoder reproduces each movement, not the mean of all of them (the action-fidelity issue):
         the code before the fix (stop loss shared with the decoder's state, no clipping) gave verb and arm right
-        58% and DTW 21.6 with this budget (docs/reproduction/README.md)."""
+        58% and DTW 21.6 with this budget (docs/reproduction/notebook.md)."""
         from rprae_train import evaluate
         from rprae_train.agent import ModelAgent
 

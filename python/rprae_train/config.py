@@ -101,7 +101,7 @@ class TrainConfig:
     batch: int = 120
     lr: float = 1e-3
     # The retrofit layer's own learning rate (None: lr). An experiment: a smaller one keeps the joint schedule
-    # from losing the color (docs/reproduction/README.md).
+    # from losing the color (docs/reproduction/notebook.md).
     retrofit_lr: float | None = None
     n_ini: int = 1  # Algorithm 1: autoencoders only for the first n_ini iterations
     n_ch: int = 100  # then switch between retrofit and autoencoders every n_ch iterations
@@ -123,20 +123,20 @@ class TrainConfig:
     # Eq. 3's unpaired combinations exclude those of one action pattern ("pattern"), or also those whose
     # descriptions mean the same, e.g. "slide red slowly" beside the same movement of the other arm in another
     # arrangement ("meaning"): a description cannot tell them apart, and pushing its z away from one of them
-    # pushes synonyms apart and each action's z towards its arrangement (docs/reproduction/README.md,
+    # pushes synonyms apart and each action's z towards its arrangement (docs/reproduction/notebook.md,
     # "Unpaired by meaning").
     unpaired: Unpaired = "pattern"
     # Then this many iterations that train a re-initialized action decoder (its initial state, recurrence and
     # both heads) alone, on the frozen action encoder's z. Trained jointly, the decoder learns each movement's
     # arm from z while z is still forming and never reads it from the image; a fresh one on the finished z
-    # does (docs/reproduction/README.md, "A decoder refitted on the finished z"). 0: the paper's training.
+    # does (docs/reproduction/notebook.md, "A decoder refitted on the finished z"). 0: the paper's training.
     decoder_refit: int = 0
     # The standard deviation of Gaussian noise added to each of z's dimensions during the refit (0: none). The
     # refit sees only the training recordings' z; a description with unseen words gives a z 0.4-1.0 away from its
     # action's (training pairs: 0.05), where a decoder fitted to those points alone may act another movement.
     refit_noise: float = 0.0
     # AdamW's decoupled weight decay on the refitted decoder (0: Adam, as Algorithm 1). An experiment: it got more
-    # test arms right in a probe, not in the refit (docs/reproduction/README.md, "The test-pattern arm").
+    # test arms right in a probe, not in the refit (docs/reproduction/notebook.md, "The test-pattern arm").
     refit_weight_decay: float = 0.0
     checkpoint_every: int = 500
     threads: int = 1  # torch threads; folds run as parallel processes instead
@@ -211,7 +211,7 @@ PRESETS: dict[str, Preset] = {
     # Section IV of the paper: 500 units, z = 500, 100 epochs of 173 batches of 120.
     "paper": Preset("paper"),
     # 12,000 iterations: with Algorithm 1's alternation, 6,000 autoencoder updates, about what the action
-    # decoder needs to reproduce the recordings (docs/reproduction/README.md).
+    # decoder needs to reproduce the recordings (docs/reproduction/notebook.md).
     "cpu": Preset("cpu", ModelConfig(units=100, z_dim=100), TrainConfig(iterations=12_000)),
     # cpu with noise on the adverbs' input to the retrofit layer (rprae_train.noise): not the paper's.
     "cpu-noise": Preset(
@@ -224,7 +224,7 @@ PRESETS: dict[str, Preset] = {
         "cpu-residual", ModelConfig(units=100, z_dim=100, retrofit_residual=True), TrainConfig(iterations=12_000)
     ),
     # Both, trained with the joint schedule: the residual layer keeps joint training from losing the colour,
-    # the noise keeps the held-out adverbs (docs/reproduction/README.md, "With the adverb noise").
+    # the noise keeps the held-out adverbs (docs/reproduction/notebook.md, "With the adverb noise").
     "cpu-residual-noise": Preset(
         "cpu-residual-noise",
         ModelConfig(units=100, z_dim=100, retrofit_residual=True),
@@ -239,7 +239,7 @@ PRESETS: dict[str, Preset] = {
         "cpu-meaning", ModelConfig(units=100, z_dim=100), TrainConfig(iterations=12_000, unpaired="meaning")
     ),
     # cpu, then a decoder refit of 6,000 iterations (TrainConfig.decoder_refit), for rPRAE and PRAE alike: the
-    # next default's candidate (docs/reproduction/README.md, "A decoder refitted on the finished z").
+    # next default's candidate (docs/reproduction/notebook.md, "A decoder refitted on the finished z").
     "cpu-refit": Preset(
         "cpu-refit", ModelConfig(units=100, z_dim=100), TrainConfig(iterations=12_000, decoder_refit=6_000)
     ),

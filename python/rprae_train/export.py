@@ -331,7 +331,7 @@ def add_evaluation(manifest_path: Path, sequences: list[Recording]) -> dict[str,
     if training["actions"] == "all" and training["fold"] == 0:
         evaluation["note"] = (
             "trained on every action and word: these scores are fits, not estimates; the "
-            "cross-validation report (docs/reproduction/report.md) estimates unseen words"
+            "cross-validation report (docs/reproduction/README.md) estimates unseen words"
         )
     manifest = dataclasses.replace(manifest, evaluation=_no_nan(evaluation))
     write_manifest(manifest_path, manifest)

@@ -1,7 +1,7 @@
 """One run of a reproduction plan: trained (or resumed) and evaluated, or its existing evaluation checked.
 
 An evaluation is the whole of a finished run that a report needs: a folder that
-keeps only the evaluation files (docs/reproduction/runs/ in the repository)
+keeps only the evaluation files (docs/reproduction/*/runs/ in the repository)
 continues a reproduction on another machine, and an evaluation written under
 another recipe (model or training config) is refused, not mixed in.
 """

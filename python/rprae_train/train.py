@@ -326,7 +326,7 @@ def train(
     checkpoint is continued (the log is cut back to it). One process at a time trains a folder (`exclusive`).
     With `stop_if_collapsed` N, a run whose retrofit layer has collapsed a part of speech at iteration N
     (RPRAE.collapsed_groups) stops there with CollapsedRun, its checkpoint at N written: such a run does not
-    recover (docs/reproduction/README.md), and a new seed costs less than the rest of it.
+    recover (docs/reproduction/notebook.md), and a new seed costs less than the rest of it.
     """
     total = run.preset.train.total_iterations
     if stop_if_collapsed is not None and not 0 < stop_if_collapsed <= total:

@@ -1,4 +1,4 @@
-"""Two recipes' evaluations fold by fold, BASE -> NEW, as the tables of docs/reproduction/README.md give them.
+"""Two recipes' evaluations fold by fold, BASE -> NEW, as the tables of docs/reproduction/notebook.md give them.
 
     python docs/reproduction/experiments/compare.py BASE NEW [--folds 1,2,3,4,5]
 
