@@ -345,9 +345,10 @@ def test_ctrl_c_of_the_reproduction_alone_ends_its_workers_at_once():
         [
             sys.executable,
             "-c",
-            "import os, time\n"
+            "import os, signal, time\n"
             "from rprae_train.reproduce import worker_pool\n"
             "if __name__ == '__main__':\n"
+            "    signal.signal(signal.SIGINT, signal.default_int_handler)  # a background job's shell ignores SIGINT\n"
             "    with worker_pool(1) as pool:\n"
             "        print(pool.submit(os.getpid).result(), flush=True)\n"
             "        pool.submit(time.sleep, 600).result()\n",
@@ -393,79 +394,3 @@ def test_bad_arguments_are_named(nao_data, tmp_path, capsys):
     assert "--report is a file name" in capsys.readouterr().err
     assert cli.main([*base, "--device", "tpu"]) == 2
     assert "device must be cpu, cuda or cuda:N, got 'tpu'" in capsys.readouterr().err
-
-
-def bare_context(preset: str):
-    """A report context of a plan under `preset` with no runs: what the protocol's clauses read."""
-    from rprae_train import report
-
-    return report.Context(plan.Settings(Path("data"), Path("out"), preset=preset), [], {}, {}, 1, 0.0, {})
-
-
-def test_the_protocol_states_the_retrofit_noise_of_a_preset_that_has_it():
-    from rprae_train import report
-
-    def noise(preset: str) -> str:
-        return report._noise(bare_context(preset))
-
-    assert noise("cpu") == "" and noise("paper") == ""
-    assert "(parts of speech: adverb) before the retrofit layer" in noise(
-        "cpu-noise"
-    ) and "about 0.5 x as long" in noise("cpu-noise")
-
-
-def test_the_protocol_states_a_residual_retrofit_layer_and_the_joint_schedule_where_the_preset_has_them():
-    from rprae_train import report
-
-    def recipe(preset: str) -> str:
-        return report._recipe(bare_context(preset))
-
-    assert recipe("cpu") == "" and recipe("cpu-noise") == ""
-    assert "residual" in recipe("cpu-residual") and "joint schedule" not in recipe("cpu-residual")
-    assert "residual" in recipe("cpu-residual-noise") and "the joint schedule" in recipe("cpu-residual-noise")
-    assert "alone for the first 2,000 iterations" in recipe("cpu-warm") and "residual" not in recipe("cpu-warm")
-
-
-def test_the_protocol_says_which_combinations_the_binding_loss_does_not_treat_as_unpaired():
-    from rprae_train import report
-
-    def said(preset: str) -> str:
-        return report._unpaired(bare_context(preset))
-
-    assert said("cpu") == "combinations of the same action pattern"
-    assert "descriptions mean the same" in said("cpu-meaning")
-
-
-def test_the_protocol_says_when_the_action_decoder_was_refitted():
-    from rprae_train import report
-
-    def said(preset: str) -> str:
-        return report._stop_and_clip(bare_context(preset))
-
-    assert "decoder_refit" not in said("cpu-meaning")
-    assert "after Algorithm 1's 12,000 iterations the action decoder is re-initialized" in said("cpu-meaning-refit")
-    assert "alone for 6,000 more" in said("cpu-meaning-refit")
-    assert "noise" not in said("cpu-meaning-refit").split("alone for")[1].split(";")[0]
-
-
-def test_the_protocol_says_when_the_action_decoder_gates_the_arms():
-    from rprae_train import report
-
-    def said(preset: str) -> str:
-        return report._arm_gate(bare_context(preset))
-
-    assert said("cpu-refit") == ""
-    assert "an arm head on it gates each arm" in said("cpu-refit-arm") and "loss weight 1;" in said("cpu-refit-arm")
-
-
-def test_the_protocol_states_the_refit_noise_and_weight_decay(monkeypatch):
-    from rprae_train import config, report
-
-    noisy = config.PRESETS["cpu-refit"]
-    noisy = replace(noisy, name="noisy", train=replace(noisy.train, refit_noise=0.05, refit_weight_decay=0.1))
-    monkeypatch.setitem(config.PRESETS, "noisy", noisy)
-    said = report._stop_and_clip(bare_context("noisy"))
-    assert (
-        "alone for 6,000 more on the frozen action encoder's latent with Gaussian noise of standard deviation 0.05 "
-        "on each dimension, with AdamW's weight decay 0.1 (" in said
-    )

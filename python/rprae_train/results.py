@@ -8,11 +8,13 @@ evaluation.json before a report reads it.
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any, NotRequired, TypedDict, cast
 
 N_UNSEEN = ("0", "1", "2", "3")
 SPLITS = ("train", "test")
+SPLIT_NAMES = (("train", "training actions"), ("test", "test actions"))  # as a report writes them
 
 ByUnseen = dict[str, float]  # "0".."3" -> value
 
@@ -126,3 +128,18 @@ def check(d: Any, source: str) -> RunResult:
         ):
             raise ValueError(f"{source}: summary[{split!r}] must hold dtw, speed, proxy and still for 0-3 unseen words")
     return cast(RunResult, d)
+
+
+Pick = Callable[[RunResult], float]
+
+
+def at(*path: str) -> Pick:
+    """The number at `path` in a run's result, e.g. at("summary", "test", "dtw", "0")."""
+
+    def pick(result: RunResult) -> float:
+        value: Any = result
+        for key in path:
+            value = value[key]
+        return float(value)
+
+    return pick

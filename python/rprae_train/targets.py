@@ -1,0 +1,166 @@
+"""A report's Targets section: the action-fidelity issue's targets, judged on rPRAE's means over folds (and seeds)
+for each embeddings, each met or not with the measured value; a target over many cells names the cells it missed.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Collection, Sequence
+
+from rprae_train import paper
+from rprae_train.results import N_UNSEEN, SPLIT_NAMES, Pick, at
+
+Mean = Callable[[str, str, Pick], float]  # (model label, embeddings, pick): the mean over its runs, NaN if none
+Cell = tuple[str, float, float, bool]  # (what, ours, bound, lower is better)
+
+
+def section(mean: Mean, rprae: Sequence[str], prae: Collection[str], other_distance: float | None) -> str:
+    """`rprae`: the embeddings rPRAE ran with, in plan order; `prae`: those PRAE ran with; `other_distance`: the
+    data's mean DTW between recordings of another verb or arm (metrics.recording_distances), if known."""
+    lines = []
+    for e in rprae:
+
+        def ours(pick: Pick, label: str = "rprae", e: str = e) -> float:
+            return mean(label, e, pick)
+
+        lines += [_reenactment(e, ours), *(_seen(e, ours, split, words) for split, words in SPLIT_NAMES)]
+        lines += [_table4(e, ours), _table5(e, ours), _table6(e, ours), _experiment1(e, ours)]
+        if e in prae:
+            lines.append(_above_prae(e, ours))
+    return (
+        "## Targets (means over the runs; the bounds are the paper's rPRAE unless said)\n\n"
+        + "\n".join(lines)
+        + _consistency(mean, rprae, other_distance)
+    )
+
+
+def _reenactment(e: str, ours: Callable[[Pick], float]) -> str:
+    re = {k: ours(at("reenact", k)) for k in ("movement", "speed", "dtw")}
+    ok = re["movement"] >= 0.995 and re["speed"] >= 1.0 and re["dtw"] <= 3.0
+    return (
+        f"- `{e}`: reenactment of all 432 recordings, verb and arm right at least 99.5%, "
+        f"speed 100%, DTW at most 3: {_met(ok)} "
+        f"({100 * re['movement']:.1f}%, {100 * re['speed']:.1f}%, {re['dtw']:.2f})."
+    )
+
+
+def _seen(e: str, ours: Callable[[Pick], float], split: str, words: str) -> str:
+    t = paper.tables()
+    dtw, proxy = ours(at("summary", split, "dtw", "0")), ours(at("summary", split, "proxy", "0"))
+    dtw_max = t.dtw[split]["rprae"]["0"][0]
+    proxy_min = 0.99 if split == "train" else t.achievement[split]["rprae"]["none"]
+    return (
+        f"- `{e}`: seen words, {words}: DTW at most {dtw_max:.2f} (the paper's rPRAE) "
+        f"and the proxy at least {100 * proxy_min:.1f}%: "
+        f"{_met(dtw <= dtw_max and proxy >= proxy_min)} (DTW {dtw:.2f}, proxy {100 * proxy:.1f}%)."
+    )
+
+
+def _table4(e: str, ours: Callable[[Pick], float]) -> str:
+    t = paper.tables()
+    cells = [
+        (f"DTW {words} {n} unseen", ours(at("summary", split, "dtw", n)), t.dtw[split]["rprae"][n][0], True)
+        for split, words in SPLIT_NAMES
+        for n in N_UNSEEN[1:]
+    ]
+    return _bound_line(e, "with unseen words, DTW at or below the paper's rPRAE in every cell of Table IV", cells, _dtw)
+
+
+def _table5(e: str, ours: Callable[[Pick], float]) -> str:
+    t = paper.tables()
+    cells = [
+        (f"{words} {n} unseen", ours(at("summary", split, "speed", n)), t.speed[split]["rprae"][n], False)
+        for split, words in SPLIT_NAMES
+        for n in N_UNSEEN[1:]
+    ]
+    return _bound_line(e, "speed success at or above Table V's rPRAE in every cell with unseen words", cells, _percent)
+
+
+def _table6(e: str, ours: Callable[[Pick], float]) -> str:
+    t = paper.tables()
+    cells = [
+        (f"{words} {c}", ours(at("by_parts_of_speech", split, c)), t.achievement[split]["rprae"][c], False)
+        for split, words in SPLIT_NAMES
+        for c in t.columns
+    ]
+    return _bound_line(e, "the proxy at or above Table VI's rPRAE (the robot) in every column", cells, _percent)
+
+
+def _experiment1(e: str, ours: Callable[[Pick], float]) -> str:
+    bound = paper.tables().experiment1["test"]
+    e1 = ours(at("summary", "test", "experiment1"))
+    return f"- `{e}`: Experiment 1 on test actions at least {100 * bound:.2f}%: {_met(e1 >= bound)} ({100 * e1:.1f}%)."
+
+
+def _above_prae(e: str, ours: Callable[..., float]) -> str:
+    cells = [
+        (
+            f"{words} {c}",
+            ours(at("by_parts_of_speech", split, c)),
+            ours(at("by_parts_of_speech", split, c), "prae"),
+            False,
+        )
+        for split, words in SPLIT_NAMES
+        for c in paper.tables().columns[1:]
+    ]
+    return _bound_line(e, "rPRAE's proxy at or above PRAE's in every unseen-word column of Table VI", cells, _percent)
+
+
+def _consistency(mean: Mean, rprae: Sequence[str], wrong: float | None) -> str:
+    """What the paper's own Table IV says of its generated test actions, beside its robot's Table VI.
+
+    A generated trajectory is about as far from its recording as a right movement is (the DTW with seen words on
+    training actions) or as another verb or arm is (the data's distance): the mean DTW then gives the share of
+    right movements. Our runs check the estimate against our proxy."""
+    if not wrong:
+        return ""
+    t = paper.tables()
+
+    def share(test: float, right: float) -> float:
+        return (wrong - test) / (wrong - right)
+
+    paper_share = share(t.dtw["test"]["rprae"]["0"][0], t.dtw["train"]["rprae"]["0"][0])
+    ours = []
+    for e in rprae:
+        test, right, proxy = (
+            mean("rprae", e, at("summary", split, k, "0"))
+            for split, k in (("test", "dtw"), ("train", "dtw"), ("test", "proxy"))
+        )
+        if test == test:
+            ours.append(f"`{e}` {100 * share(test, right):.0f}% (its proxy: {100 * proxy:.1f}%)")
+    three = t.dtw["train"]["rprae"]["3"][0]
+    return (
+        "\n\nReading the robot's numbers beside the paper's own DTW: with the DTW of a right movement taken as "
+        "the one with seen words on training actions, and that of another verb or arm as the data's "
+        f"{wrong:.2f}, a mean DTW gives the share of right movements. The paper's rPRAE on test actions with seen "
+        f"words (DTW {t.dtw['test']['rprae']['0'][0]:.2f}) comes to {100 * paper_share:.0f}% right movements, "
+        f"where its robot achieved {100 * t.achievement['test']['rprae']['none']:.1f}% (one trial per pattern); "
+        f"the same estimate for ours: {'; '.join(ours) or 'no runs'}. On training actions with three unseen words "
+        f"the paper's DTW is {three:.2f}, farther than another verb or arm is, where its robot achieved "
+        f"{100 * t.achievement['train']['rprae']['verb+adj+adv']:.1f}%. The robot's trials "
+        "and the DTW over every description do not measure the same thing; the proxy is of the second kind."
+    )
+
+
+def _bound_line(e: str, what: str, cells: list[Cell], text: Callable[[float], str]) -> str:
+    """A target over many cells: met when every cell is within its bound; else the cells that are not."""
+    missed = [
+        (name, ours, bound)
+        for name, ours, bound, lower in cells
+        if not (ours <= bound if lower else ours >= bound) or ours != ours
+    ]
+    if not missed:
+        return f"- `{e}`: {what}: {_met(True)} (all {len(cells)} cells)."
+    listed = "; ".join(f"{name} {text(ours)} vs {text(bound)}" for name, ours, bound in missed)
+    return f"- `{e}`: {what}: {_met(False)} ({len(cells) - len(missed)} of {len(cells)} cells; missed: {listed})."
+
+
+def _dtw(v: float) -> str:
+    return f"{v:.2f}"
+
+
+def _percent(v: float) -> str:
+    return f"{100 * v:.1f}%"
+
+
+def _met(ok: bool) -> str:
+    return "**met**" if ok else "**not met**"
