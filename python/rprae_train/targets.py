@@ -57,22 +57,25 @@ def _seen(e: str, ours: Callable[[Pick], float], split: str, words: str) -> str:
 
 def _table4(e: str, ours: Callable[[Pick], float]) -> str:
     t = paper.tables()
-    cells = [
-        (f"DTW {words} {n} unseen", ours(at("summary", split, "dtw", n)), t.dtw[split]["rprae"][n][0], True)
-        for split, words in SPLIT_NAMES
-        for n in N_UNSEEN[1:]
-    ]
+    cells = _unseen_cells(ours, "dtw", lambda split, n: t.dtw[split]["rprae"][n][0], lower=True, prefix="DTW ")
     return _bound_line(e, "with unseen words, DTW at or below the paper's rPRAE in every cell of Table IV", cells, _dtw)
 
 
 def _table5(e: str, ours: Callable[[Pick], float]) -> str:
     t = paper.tables()
-    cells = [
-        (f"{words} {n} unseen", ours(at("summary", split, "speed", n)), t.speed[split]["rprae"][n], False)
+    cells = _unseen_cells(ours, "speed", lambda split, n: t.speed[split]["rprae"][n], lower=False)
+    return _bound_line(e, "speed success at or above Table V's rPRAE in every cell with unseen words", cells, _percent)
+
+
+def _unseen_cells(
+    ours: Callable[[Pick], float], key: str, bound: Callable[[str, str], float], lower: bool, prefix: str = ""
+) -> list[Cell]:
+    """One cell per split and number of unseen words (1-3) of the summary's `key`, against `bound(split, n)`."""
+    return [
+        (f"{prefix}{words} {n} unseen", ours(at("summary", split, key, n)), bound(split, n), lower)
         for split, words in SPLIT_NAMES
         for n in N_UNSEEN[1:]
     ]
-    return _bound_line(e, "speed success at or above Table V's rPRAE in every cell with unseen words", cells, _percent)
 
 
 def _table6(e: str, ours: Callable[[Pick], float]) -> str:
