@@ -5,8 +5,8 @@
 BASE and NEW are evaluation.json paths (a reproduction's, or `rprae evaluate --json`'s)
 with `{k}` for the fold, e.g.
 docs/reproduction/cpu-refit/runs/prae-minilm-l6-v2-fold{k}-seed0/evaluation.json. A fold
-is a row when both exist; the last row is the mean of those rows. Test actions unless
-named; percentages.
+is a row when both exist; the last row is the mean of those rows. Two paths without `{k}`
+are one row, labelled by BASE's fold. Test actions unless named; percentages.
 """
 
 from __future__ import annotations
@@ -51,6 +51,9 @@ def cells(v: np.ndarray) -> list[str]:
 
 
 def table(base: str, new: str, folds: list[int]) -> str:
+    if "{k}" not in base and "{k}" not in new:
+        # the same two files for every fold would be one comparison printed five times as five folds
+        folds = [json.loads(Path(base).read_text())["run"]["fold"]]
     rows, a, b = [HEADER], [], []
     for k in folds:
         pa, pb = Path(base.format(k=k)), Path(new.format(k=k))
