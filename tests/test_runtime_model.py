@@ -138,6 +138,14 @@ def test_bad_trajectories(model):
         model.describe(np.zeros((10**6, 10)))
     assert model.max_describe_steps == 1000
     model.describe(np.zeros((1000, 10)))  # the longest it takes
+
+
+def test_a_trajectory_outside_the_normalized_units_is_refused(model):
+    radians = np.zeros((5, 10))
+    radians[3, 7] = -1.9  # a NAO elbow angle, not normalized
+    with pytest.raises(ValueError, match=r"normalized units, within \[-1, 1\] .* -1.9 at row 3, joint 7: .*normalize"):
+        model.describe(radians)
+    model.describe(np.full((5, 10), -1.0))  # the bound itself is the tanh's range
     with pytest.raises(ValueError, match="joints must be a 2-D"):
         model.describe(np.zeros(10))
     with pytest.raises(ValueError, match=r"got shape \(0, 10\)"):

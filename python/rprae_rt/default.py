@@ -42,5 +42,5 @@ def act(text: str, scene: Scene = ("red", "yellow"), bundle: BundleLike = None, 
 
 
 def describe(joints: Any, scene: Scene = ("red", "yellow"), bundle: BundleLike = None) -> str:
-    """A trajectory (T, 10) in the model's normalized units -> words, e.g. "push red fast"."""
+    """A trajectory (T, 10) in the model's normalized units (within [-1, 1]) -> words, e.g. "push red fast"."""
     return model(bundle).describe(joints, scene)

@@ -23,6 +23,8 @@ from rprae_rt.word_encoder import WordEncoder
 
 Scene = tuple[str, str] | Any
 
+NORMALIZED_BOUND = 1.0  # |joint| in normalized units: the action decoder's tanh range
+
 
 @dataclass(frozen=True)
 class Action:
@@ -239,7 +241,8 @@ class Model:
         return 20 * self.manifest.max_steps
 
     def describe(self, joints: Any, scene: Scene = ("red", "yellow")) -> str:
-        """A trajectory (T, 10) in normalized units, T <= max_describe_steps -> words, e.g. "push red fast"."""
+        """A trajectory (T, 10) in normalized units (within [-1, 1]), T <= max_describe_steps -> words,
+        e.g. "push red fast"."""
         traj = _arrays.trajectory(joints, "joints")
         limit = self.max_describe_steps
         if len(traj) > limit:
@@ -252,6 +255,7 @@ class Model:
             raise ValueError(
                 f"joints must be a non-empty (T, {N_JOINTS}) array finite in float32, got {_describe(traj)}"
             )
+        _check_normalized(traj)
         words = self.describe_batch([traj], self._image(scene)[None])[0]
         end = self.manifest.bos_eos_token
         return " ".join(words[: words.index(end)] if end in words else words)
@@ -284,6 +288,19 @@ class Model:
 def _scene_key(key: str) -> tuple[str, str]:
     left, right = key.split(",")
     return left, right
+
+
+def _check_normalized(traj: np.ndarray) -> None:
+    """Refuse joints outside [-1, 1]: no recording (within 0.8) or generated action (tanh) lies there, and the
+    encoder reads such a trajectory, robot angles in radians say, as some action all the same."""
+    row, joint = np.unravel_index(np.argmax(np.abs(traj)), traj.shape)
+    value = float(traj[row, joint])
+    if abs(value) > NORMALIZED_BOUND:
+        raise ValueError(
+            f"joints must be in the model's normalized units, within [-{NORMALIZED_BOUND:g}, {NORMALIZED_BOUND:g}] "
+            f"(the recordings lie within 0.8), got {value:g} at row {row}, joint {joint}: map robot angles with "
+            "rprae_rt.trajectory.normalize(traj, lo, hi) first"
+        )
 
 
 def _describe(a: np.ndarray) -> str:
