@@ -95,6 +95,13 @@ def test_threads_give_the_serial_results(model):
             r"'green' reads as green, which is not in the scene \(red, yellow\)",
         ),
         ("push red fast", ("blue", "red"), ValueError, r"unknown scene \('blue', 'red'\); the bundle's scenes are"),
+        ("push red fast", ("red",), ValueError, r"unknown scene \('red',\); the bundle's scenes are"),
+        (
+            "push red fast",
+            "red,yellow",
+            TypeError,
+            r"scene must be \(left color.* got the str 'red,yellow'",
+        ),
         ("push red fast", np.zeros(9), ValueError, r"10 image features finite in float32, got shape \(9,\)"),
         (
             "push red fast",
@@ -121,6 +128,12 @@ def test_threads_give_the_serial_results(model):
 def test_bad_commands(model, text, scene, error, message):
     with pytest.raises(error, match=message):
         model.act(text, scene=scene)
+
+
+def test_a_scene_is_read_as_a_command_is(model):
+    want = model.act("push red fast", scene=("red", "yellow")).joints
+    for scene in [("Red", " YELLOW"), ["red", "yellow"]]:
+        np.testing.assert_array_equal(model.act("push red fast", scene=scene).joints, want)
 
 
 def test_bad_trajectories(model):

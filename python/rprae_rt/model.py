@@ -106,7 +106,7 @@ class Model:
         return self._run("retrofit.onnx", vectors=vectors.astype(np.float32))[0]
 
     def _image(self, scene: Scene) -> np.ndarray:
-        if isinstance(scene, tuple) and len(scene) == 2 and all(isinstance(c, str) for c in scene):
+        if isinstance(scene, tuple) and scene and all(isinstance(c, str) for c in scene):
             if scene not in self._scenes:
                 known = ", ".join(f"({a}, {b})" for a, b in self._scenes)
                 raise ValueError(f"unknown scene {scene}; the bundle's scenes are {known}")
@@ -198,6 +198,7 @@ class Model:
         """A command like "push red fast" or "please slide the yellow cube slowly" -> the trajectory
         the model generates in `scene`. Words are read by meaning in any order (rprae_rt.reading). With
         `strict`, a word grounded below the bundle's refusal threshold is refused rather than guessed."""
+        scene = _colors(scene)
         image = self._image(scene)
         words, ignored = self._read(text)
         embedded = self._retrofit(np.concatenate([self._bos[None], self._embed(words)]))  # row by row
@@ -256,7 +257,7 @@ class Model:
                 f"joints must be a non-empty (T, {N_JOINTS}) array finite in float32, got {_describe(traj)}"
             )
         _check_normalized(traj)
-        words = self.describe_batch([traj], self._image(scene)[None])[0]
+        words = self.describe_batch([traj], self._image(_colors(scene))[None])[0]
         end = self.manifest.bos_eos_token
         return " ".join(words[: words.index(end)] if end in words else words)
 
@@ -283,6 +284,19 @@ class Model:
             "action_encoder.onnx", joints=padded, image=np.asarray(images, np.float32), lengths=lengths
         )[0]
         return z
+
+
+def _colors(scene: Scene) -> Scene:
+    """A scene given by its colors as a tuple of lower-case names (as a command's words are read); image
+    features unchanged."""
+    if isinstance(scene, str):
+        raise TypeError(
+            f"scene must be (left color, right color), e.g. ('red', 'yellow'), or {N_JOINTS} image features; "
+            f"got the str {scene!r}"
+        )
+    if isinstance(scene, (tuple, list)) and scene and all(isinstance(c, str) for c in scene):
+        return tuple(c.strip().lower() for c in scene)
+    return scene
 
 
 def _scene_key(key: str) -> tuple[str, str]:
