@@ -98,6 +98,8 @@ class TestFiles:
     def test_missing_and_unreadable_files_are_named(self, tmp_path):
         with pytest.raises(FileNotFoundError, match="nope.txt"):
             embeddings.load(tmp_path / "nope.txt")
+        with pytest.raises(FileNotFoundError, match="not found: glove-6b-5d .the built-in embeddings are named glove"):
+            embeddings.load("glove-6b-5d")  # a misspelt name
         bad = tmp_path / "bad.txt"
         bad.write_text("2 3\nred 0.1 0.2\n")
         with pytest.raises(ValueError, match="bad.txt: cannot be read as word2vec"):

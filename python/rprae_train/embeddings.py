@@ -320,7 +320,10 @@ def from_file(path: Path, *, format: Format = "auto", limit: int | None = None) 
     from gensim.models.fasttext import load_facebook_vectors
 
     if not path.is_file():
-        raise FileNotFoundError(f"embeddings file not found: {path}")
+        raise FileNotFoundError(
+            f"embeddings file not found: {path} (the built-in embeddings are named {DEFAULT}, "
+            f"{SENTENCE_ENCODER}, {SENTENCE_ENCODER}-pca<D>)"
+        )
     fmt = _detect(path) if format == "auto" else format
     try:
         if fmt == "fasttext":
