@@ -256,8 +256,14 @@ def test_bad_checkpoints_are_refused(tmp_path):
     with pytest.raises(FileNotFoundError, match="checkpoint not found"):
         checkpoint.read(tmp_path / "none.pt")
     (tmp_path / "junk.pt").write_bytes(b"not a checkpoint")
-    with pytest.raises(ValueError, match="junk.pt: not a readable checkpoint"):
+    with pytest.raises(ValueError, match="junk.pt: not a readable checkpoint") as junk:
         checkpoint.read(tmp_path / "junk.pt")
+    assert "weights_only" not in str(junk.value)  # torch's advice for an old, trusted file; this one is damaged
+    torch.save({"format": checkpoint.FORMAT, "x": torch.zeros(1000)}, tmp_path / "whole.pt")
+    whole = (tmp_path / "whole.pt").read_bytes()
+    (tmp_path / "cut.pt").write_bytes(whole[: len(whole) // 2])  # a copy cut short
+    with pytest.raises(ValueError, match=r"cut.pt: not a readable checkpoint \(.+\)"):
+        checkpoint.read(tmp_path / "cut.pt")
     torch.save({"format": 99}, tmp_path / "future.pt")
     with pytest.raises(ValueError, match="unknown checkpoint format 99"):
         checkpoint.read(tmp_path / "future.pt")

@@ -10,6 +10,7 @@ for resuming, the optimizers and the batch sampler's state.
 from __future__ import annotations
 
 import os
+import zipfile
 from dataclasses import MISSING, asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
@@ -83,7 +84,11 @@ def read(path: str | os.PathLike[str]) -> dict[str, Any]:
     try:
         state = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as e:  # torch raises several types for a corrupt file
-        raise ValueError(f"{path}: not a readable checkpoint ({e})") from None
+        # torch's text for a file that is no zip archive advises weights_only=False, wrong for a damaged file
+        reason = (
+            str(e).split(". ")[0].rstrip(".") if zipfile.is_zipfile(path) else "not a zip archive, as torch.save writes"
+        )
+        raise ValueError(f"{path}: not a readable checkpoint ({reason})") from None
     if not isinstance(state, dict) or state.get("format") != FORMAT:
         found = state.get("format") if isinstance(state, dict) else type(state).__name__
         raise ValueError(f"{path}: unknown checkpoint format {found}; this version reads format {FORMAT}")
