@@ -96,23 +96,32 @@ def test_a_run_whose_worker_is_killed_is_retried_and_resumed(reproduction, nao_d
     out = tmp_path / "ray"
     args = tiny_reproduction(nao_data, out, 1, "--backend", "ray", "--ablation", "none")
     driver = subprocess.Popen([sys.executable, "-m", "rprae_rt.cli", *args], stderr=subprocess.PIPE, text=True)
-    killed = None
-    deadline = time.monotonic() + 240
-    while killed is None and driver.poll() is None:
-        assert time.monotonic() < deadline, "no run reached its evaluation in 240 s"
-        trained = [run for run in out.glob("runs/*") if _trained(run)]
-        workers = _task_processes()
-        if trained and len(workers) == 1:  # one CPU: the one task running is that run's
-            os.kill(workers[0], signal.SIGKILL)
-            killed = trained[0]
-        time.sleep(0.05)
-    _, err = driver.communicate(timeout=300)
+    try:
+        killed = _kill_the_worker_once_trained(driver, out)
+        _, err = driver.communicate(timeout=300)
+    finally:  # a failed test must not leave its driver running into the next one
+        if driver.poll() is None:
+            driver.kill()
+            driver.communicate()
     assert killed is not None, "the reproduction ended before a worker could be killed"
     assert driver.returncode == 0, err
     log = [json.loads(line)["iteration"] for line in (killed / "log.jsonl").read_text().splitlines()]
     assert log == list(range(1, 21))  # resumed at its final checkpoint: not one iteration trained again
     for run in runs(out):
         assert evaluation(out, run) == evaluation(reproduction, run)
+
+
+def _kill_the_worker_once_trained(driver: subprocess.Popen[str], out: Path) -> Path | None:
+    deadline = time.monotonic() + 240
+    while driver.poll() is None:
+        assert time.monotonic() < deadline, "no run reached its evaluation in 240 s"
+        trained = [run for run in out.glob("runs/*") if _trained(run)]
+        workers = _task_processes()
+        if trained and len(workers) == 1:  # one CPU: the one task running is that run's
+            os.kill(workers[0], signal.SIGKILL)
+            return trained[0]
+        time.sleep(0.05)
+    return None
 
 
 def test_a_worker_without_the_drivers_filesystem_trains_in_its_scratch_and_sends_the_run_back(
