@@ -197,3 +197,42 @@ class TestSentenceEncoder:
         assert embeddings.load_recorded("glove-6b-50d").record().dim == 50
         with pytest.raises(ValueError, match="a user's file: give its path"):
             embeddings.load_recorded("vectors.bin (word2vec-binary)")
+
+
+# the 41 tokens' table of minilm-l6-v2-robot (embeddings.PINNED_SENTENCES), pinned 2026-12-21
+ROBOT_SHA = "3261e006409accc4f75d35af6ee6e0a8134f12ba059b170a45c422b3ed995907"
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return embeddings.load("minilm-l6-v2-robot")
+
+
+class TestRobotSentences:
+    def test_each_word_is_in_its_part_of_speechs_sentence(self):
+        assert embeddings.sentence("thrust") == "the robot arm will thrust the object"
+        assert embeddings.sentence("cardinal") == "a cardinal colored cube"
+        assert embeddings.sentence("swiftly") == "the robot moves swiftly"
+        with pytest.raises(ValueError, match="'vermilion' is not in the vocabulary"):
+            embeddings.sentence("vermilion")
+
+    def test_a_row_is_its_sentences_vector_pinned(self, robot):
+        assert robot.dim == 384 and robot.vectors.index_to_key == list(WORDS)
+        sentence = embeddings._encode([embeddings.sentence("thrust")])[0]
+        assert np.abs(robot.table(["thrust"])[0] - sentence).max() <= embeddings.PIN_TOLERANCE
+        assert not np.allclose(robot.table(["thrust"])[0], embeddings._encode(["thrust"])[0], atol=0.1)
+        assert robot.record().sha256 == ROBOT_SHA
+
+    def test_the_sentence_groups_a_held_out_verb_with_its_own(self, robot, full):
+        def nearest(emb, word):
+            others = [w for w in WORDS if w != word]
+            table = emb.table(others) - emb.table(WORDS).mean(axis=0)
+            v = emb.table([word])[0] - emb.table(WORDS).mean(axis=0)
+            return others[int(np.argmax(table @ v / np.linalg.norm(table, axis=1)))]
+
+        assert nearest(robot, "thrust") == "push" and nearest(full, "thrust") != "push"
+
+    def test_it_knows_only_the_vocabulary_and_loads_again_by_its_record(self, robot):
+        assert not robot.from_sentence_encoder and "vermilion" not in robot
+        assert robot.some(["red", "vermilion"]).keys() == {"red"}
+        assert embeddings.load_recorded(robot.record().name).record() == robot.record()

@@ -72,7 +72,8 @@ def register_train(sub: Any) -> None:
     p.add_argument(
         "--embeddings",
         default="glove-6b-50d",
-        help="glove-6b-50d, minilm-l6-v2, minilm-l6-v2-pca<D>, or the path of a word2vec / GloVe / fastText file",
+        help="glove-6b-50d, minilm-l6-v2, minilm-l6-v2-pca<D>, minilm-l6-v2-robot, "
+        "or the path of a word2vec / GloVe / fastText file",
     )
     p.add_argument(
         "--embeddings-format", default="auto", choices=["auto", "word2vec", "word2vec-binary", "glove", "fasttext"]
