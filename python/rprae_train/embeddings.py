@@ -14,7 +14,8 @@
 - ``minilm-l6-v2-robot``: the 40 words only, each embedded inside its part of
   speech's sentence (`SENTENCES`, e.g. "the robot arm will thrust the object"),
   as its sentence vector; chosen on the thesaurus by
-  docs/reproduction/experiments/word_context_probe.py. Pinned as well
+  docs/reproduction/experiments/word_context_probe.py, not adopted (fold 3
+  trained no better: docs/reproduction/notebook.md). Pinned as well
   (`PINNED_SENTENCES`). Training and evaluation only, for now: a bundle of
   it knows the 40 words, since its word encoder does not yet embed a word in
   its slot's sentence.
