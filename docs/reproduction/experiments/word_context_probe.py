@@ -42,26 +42,27 @@ def main() -> None:
     group = {**{w: group_of(w) for w in WORDS}, **{w: g for g, ws in groups.items() for w in ws}}
     print(
         "| template | thesaurus: nearest | thesaurus: linear | thesaurus nearest: verb / adj / adv "
-        "| held out: nearest | held out: linear | held out missed (nearest) |"
+        "| held out: nearest | held out: linear | held out missed (nearest) | held out missed (linear) |"
     )
-    print("|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|")
     for name, slots in TEMPLATES.items():
         texts = [slots[_pos(group[w])].format(w) for w in words]
         vecs = dict(zip(words, model.encode(texts, convert_to_numpy=True)))
         t, h = embedding_probe.thesaurus(vecs, groups), embedding_probe.held_out(vecs)
-        missed = [
-            w
+        alone = [
+            (w, embedding_probe.score(vecs, Fold(k).trained_words, {w: group_of(w)}))
             for k in range(1, N_SETS + 1)
             for w in sorted(Fold(k).unseen)
-            if embedding_probe.score(vecs, Fold(k).trained_words, {w: group_of(w)}).nearest == 0
         ]
+        missed = [w for w, s in alone if s.nearest == 0]
+        missed_linear = [w for w, s in alone if s.linear == 0]
         by_pos = [
             embedding_probe.score(vecs, WORDS, {w: g for g, ws in groups.items() for w in ws if _pos(g) == p})
             for p in ("verb", "adj", "adv")
         ]
         cells = [f"{n}/{s.words}" for s in (t, h) for n in (s.nearest, s.linear)]
         cells.insert(2, " / ".join(f"{s.nearest}/{s.words}" for s in by_pos))
-        print(f"| {name} | " + " | ".join(cells) + f" | {', '.join(missed)} |")
+        print(f"| {name} | " + " | ".join(cells) + f" | {', '.join(missed)} | {', '.join(missed_linear)} |")
 
 
 def _pos(group: str) -> str:
