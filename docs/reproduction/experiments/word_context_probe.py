@@ -11,24 +11,18 @@ import os
 from pathlib import Path
 
 from rprae_rt import reading
-from rprae_train import embedding_probe
+from rprae_train import embedding_probe, embeddings
 from rprae_train.folds import Fold
-from rprae_train.synonyms import GROUPS, N_SETS, WORDS, group_of
+from rprae_train.synonyms import GROUPS, N_SETS, PARTS_OF_SPEECH, WORDS, group_of, part_of_speech
 
-POS = {"push": "verb", "pull": "verb", "slide": "verb", "red": "adj", "green": "adj", "yellow": "adj"}
+PARTS = tuple(PARTS_OF_SPEECH)  # verb, adjective, adverb
 TEMPLATES = {
-    "the word alone (today's table)": {"verb": "{}", "adj": "{}", "adv": "{}"},
-    "a command": {"verb": "{} the cube", "adj": "the {} cube", "adv": "move the cube {}"},
-    "a robot's sentence": {
-        "verb": "the robot arm will {} the object",
-        "adj": "a {} colored cube",
-        "adv": "the robot moves {}",
-    },
-    "a gloss": {"verb": "to {}", "adj": "the color {}", "adv": "{}, at that speed"},
-    "one phrase for every word: a robot's command": {p: "a robot's command: {}" for p in ("verb", "adj", "adv")},
-    "one phrase for every word: the robot arm moves": {
-        p: "the robot arm moves the cube: {}" for p in ("verb", "adj", "adv")
-    },
+    "the word alone (today's table)": dict.fromkeys(PARTS, "{}"),
+    "a command": {"verb": "{} the cube", "adjective": "the {} cube", "adverb": "move the cube {}"},
+    "a robot's sentence": embeddings.SENTENCES,  # what `--embeddings minilm-l6-v2-robot` trains on
+    "a gloss": {"verb": "to {}", "adjective": "the color {}", "adverb": "{}, at that speed"},
+    "one phrase for every word: a robot's command": dict.fromkeys(PARTS, "a robot's command: {}"),
+    "one phrase for every word: the robot arm moves": dict.fromkeys(PARTS, "the robot arm moves the cube: {}"),
 }
 
 
@@ -46,7 +40,7 @@ def main() -> None:
     )
     print("|---|---|---|---|---|---|---|---|")
     for name, slots in TEMPLATES.items():
-        texts = [slots[_pos(group[w])].format(w) for w in words]
+        texts = [slots[part_of_speech(group[w])].format(w) for w in words]
         vecs = dict(zip(words, model.encode(texts, convert_to_numpy=True)))
         t, h = embedding_probe.thesaurus(vecs, groups), embedding_probe.held_out(vecs)
         alone = [
@@ -57,16 +51,12 @@ def main() -> None:
         missed = [w for w, s in alone if s.nearest == 0]
         missed_linear = [w for w, s in alone if s.linear == 0]
         by_pos = [
-            embedding_probe.score(vecs, WORDS, {w: g for g, ws in groups.items() for w in ws if _pos(g) == p})
-            for p in ("verb", "adj", "adv")
+            embedding_probe.score(vecs, WORDS, {w: g for g, ws in groups.items() for w in ws if part_of_speech(g) == p})
+            for p in PARTS
         ]
         cells = [f"{n}/{s.words}" for s in (t, h) for n in (s.nearest, s.linear)]
         cells.insert(2, " / ".join(f"{s.nearest}/{s.words}" for s in by_pos))
         print(f"| {name} | " + " | ".join(cells) + f" | {', '.join(missed)} | {', '.join(missed_linear)} |")
-
-
-def _pos(group: str) -> str:
-    return POS.get(group, "adv")
 
 
 if __name__ == "__main__":
