@@ -9,7 +9,8 @@ import pytest
 from gensim.models import FastText, KeyedVectors
 from gensim.models.fasttext import save_facebook_model
 
-from rprae_train import embeddings
+from rprae_train import embedding_probe, embeddings
+from rprae_train.folds import Fold
 from rprae_train.synonyms import TOKENS, WORDS
 
 
@@ -218,19 +219,17 @@ class TestRobotSentences:
 
     def test_a_row_is_its_sentences_vector_pinned(self, robot):
         assert robot.dim == 384 and robot.vectors.index_to_key == list(WORDS)
-        sentence = embeddings._encode([embeddings.sentence("thrust")])[0]
+        sentence, alone = embeddings._encode([embeddings.sentence("thrust"), "thrust"])
         assert np.abs(robot.table(["thrust"])[0] - sentence).max() <= embeddings.PIN_TOLERANCE
-        assert not np.allclose(robot.table(["thrust"])[0], embeddings._encode(["thrust"])[0], atol=0.1)
+        assert not np.allclose(robot.table(["thrust"])[0], alone, atol=0.1)
         assert robot.record().sha256 == ROBOT_SHA
 
     def test_the_sentence_groups_a_held_out_verb_with_its_own(self, robot, full):
-        def nearest(emb, word):
-            others = [w for w in WORDS if w != word]
-            table = emb.table(others) - emb.table(WORDS).mean(axis=0)
-            v = emb.table([word])[0] - emb.table(WORDS).mean(axis=0)
-            return others[int(np.argmax(table @ v / np.linalg.norm(table, axis=1)))]
+        def nearest_right(emb):  # fold 3 holds thrust out
+            vecs = dict(zip(WORDS, emb.table(WORDS)))
+            return embedding_probe.score(vecs, Fold(3).trained_words, {"thrust": "push"}).nearest
 
-        assert nearest(robot, "thrust") == "push" and nearest(full, "thrust") != "push"
+        assert nearest_right(robot) == 1 and nearest_right(full) == 0
 
     def test_it_knows_only_the_vocabulary_and_loads_again_by_its_record(self, robot):
         assert not robot.from_sentence_encoder and "vermilion" not in robot
