@@ -1,0 +1,86 @@
+"""Is a lost held-out word lost through the directions of its vector that training never saw?
+
+    python docs/reproduction/experiments/span_probe.py CHECKPOINT...
+
+A layer trained on the fold's 32 words (and BOS/EOS) is constrained only on the span of
+their pre-trained vectors; a held-out word's component outside that span meets weights set
+by the seed. For each checkpoint, every held-out word's proxy (test actions, every
+description containing it, as `test_by_unseen_word` reads it) is measured three ways:
+its own vector, its projection onto the trained tokens' span, and that projection scaled
+back to the vector's norm. The model is otherwise unchanged (no training).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+import torch
+
+from rprae_rt import nao
+from rprae_rt.nao import Recording
+from rprae_train import checkpoint, metrics
+from rprae_train.agent import ModelAgent
+from rprae_train.folds import Fold
+from rprae_train.synonyms import BOS_EOS, TOKENS
+
+INDEX = {w: i for i, w in enumerate(TOKENS)}
+
+
+def held_out_proxy(agent: ModelAgent, fold: Fold, sequences: list[Recording]) -> dict[str, float]:
+    """Each held-out word's proxy over the test actions' descriptions that contain it (nearest among all)."""
+    jobs = [(s, d) for s in sequences if s.split == "test" for d in fold.descriptions(s) if set(d) & fold.unseen]
+    recordings, patterns = [s.joints for s in sequences], [s.pattern for s in sequences]
+    hits: dict[str, list[bool]] = {}
+    for start in range(0, len(jobs), 2048):
+        chunk = jobs[start : start + 2048]
+        seqs = [s for s, _ in chunk]
+        generated = agent.act(
+            [d for _, d in chunk], np.stack([s.image for s in seqs]), np.stack([s.joints[0] for s in seqs])
+        )
+        for (s, d), g, near in zip(chunk, generated, metrics.nearest_patterns(generated, recordings, patterns)):
+            arm = metrics.instructed_arm(s.color, s.left_color, s.right_color)
+            ok = metrics.proxy_achieved(int(near), len(g), s.verb, arm, s.speed)
+            for w in set(d) & fold.unseen:
+                hits.setdefault(w, []).append(ok)
+    return {w: 100 * float(np.mean(v)) for w, v in sorted(hits.items())}
+
+
+def projected(vectors: torch.Tensor, fold: Fold, keep_norm: bool) -> torch.Tensor:
+    """`vectors` with each held-out row replaced by its projection onto the trained tokens' span."""
+    v = vectors.double()
+    trained = v[[INDEX[w] for w in (*fold.trained_words, BOS_EOS)]]
+    onto = torch.linalg.pinv(trained) @ trained
+    out = v.clone()
+    for w in fold.unseen:
+        row = v[INDEX[w]] @ onto
+        out[INDEX[w]] = row * (torch.linalg.norm(v[INDEX[w]]) / torch.linalg.norm(row) if keep_norm else 1)
+    return out.to(vectors.dtype)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("checkpoints", nargs="+")
+    parser.add_argument("--data", default="../shared/datasets/prae_nao")
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    sequences = nao.load(args.data)
+    print("| run | input | " + " | ".join(f"word {i + 1}" for i in range(8)) + " | mean |")
+    print("|---|---|" + "---|" * 9)
+    for path in args.checkpoints:
+        model, meta = checkpoint.load_model(path)
+        fold, agent, own = Fold(meta.fold), ModelAgent(model), model.token_vectors.clone()
+        name = f"{meta.model} {meta.embeddings['name'].split(' ')[0]} fold {meta.fold} seed {meta.seed}"
+        for label, table in (
+            ("own vector", own),
+            ("in the span", projected(own, fold, keep_norm=False)),
+            ("in the span, its norm", projected(own, fold, keep_norm=True)),
+        ):
+            model.token_vectors.copy_(table)
+            scores = held_out_proxy(agent, fold, sequences)
+            cells = " | ".join(f"{w} {p:.0f}" for w, p in scores.items())
+            print(f"| {name} | {label} | {cells} | {np.mean(list(scores.values())):.1f} |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
