@@ -7,7 +7,8 @@ their pre-trained vectors; a held-out word's component outside that span meets w
 by the seed. For each checkpoint, every held-out word's proxy (test actions, every
 description containing it, as `test_by_unseen_word` reads it) is measured three ways:
 its own vector, its projection onto the trained tokens' span, and that projection scaled
-back to the vector's norm. The model is otherwise unchanged (no training).
+back to the vector's norm; and how much of each vector's norm the projection keeps. The model is
+otherwise unchanged (no training).
 """
 
 from __future__ import annotations
@@ -71,6 +72,9 @@ def main() -> None:
         model, meta = checkpoint.load_model(path)
         fold, agent, own = Fold(meta.fold), ModelAgent(model), model.token_vectors.clone()
         name = f"{meta.model} {meta.embeddings['name'].split(' ')[0]} fold {meta.fold} seed {meta.seed}"
+        kept = torch.linalg.norm(projected(own, fold, keep_norm=False), dim=1) / torch.linalg.norm(own, dim=1)
+        cells = " | ".join(f"{w} {kept[INDEX[w]]:.2f}" for w in sorted(fold.unseen))
+        print(f"| {name} | the norm's share in the span | {cells} | |")
         for label, table in (
             ("own vector", own),
             ("in the span", projected(own, fold, keep_norm=False)),
