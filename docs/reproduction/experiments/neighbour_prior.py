@@ -11,7 +11,8 @@ description, not from its group), c_t the centred cosine of v and v_t in the pre
 table (as `embedding_probe` reads nearest words). `input` applies it to the pre-trained
 vectors (what rPRAE's retrofit layer reads, PRAE's description encoder); `output`, for rPRAE,
 to the retrofitted vectors, weighted by the same pre-trained cosines. Printed: each held-out
-word's proxy (test actions, every description containing it) and their mean. A is 0: the model
+word's proxy (test actions, every description containing it), their mean, and Experiment 1 (the
+description decoder reads the same table). A is 0: the model
 as trained. `--oracle A` draws each word toward the mean of its own group's trained words instead
 (it uses the answer: how far a lost word lies from being acted right). Trained words are
 unchanged, so this could be applied to any trained model.
@@ -27,7 +28,7 @@ import numpy as np
 import torch
 
 from rprae_rt import nao
-from rprae_train import checkpoint
+from rprae_train import checkpoint, evaluate
 from rprae_train.agent import ModelAgent
 from rprae_train.folds import Fold
 from rprae_train.model import RPRAE
@@ -98,8 +99,8 @@ def main() -> None:
     priors = [tuple(float(x) for x in p.split(",")) for p in (args.prior or ["0.5,0.02"])]
     torch.set_num_threads(1)
     sequences = nao.load(args.data)
-    print("| run | prior | " + " | ".join(f"word {i + 1}" for i in range(8)) + " | mean |")
-    print("|---|---|" + "---|" * 9)
+    print("| run | prior | " + " | ".join(f"word {i + 1}" for i in range(8)) + " | mean | Exp. 1 training / test |")
+    print("|---|---|" + "---|" * 10)
     for path in args.checkpoints:
         model, meta = checkpoint.load_model(path)
         fold, agent, own = Fold(meta.fold), ModelAgent(model), model.token_vectors.clone()
@@ -111,6 +112,11 @@ def main() -> None:
                 apply(model, own, fold, side, a, tau)
             scores = span_probe.held_out_proxy(agent, fold, sequences)
             cells = " | ".join(f"{w} {p:.0f}" for w, p in scores.items())
+            described = evaluate.experiment1(agent, sequences)
+            e1 = " / ".join(
+                f"{100 * np.mean([c.success for c in described if sequences[c.index].split == split]):.1f}"
+                for split in ("train", "test")
+            )
             label = (
                 "as trained"
                 if a == 0
@@ -118,7 +124,7 @@ def main() -> None:
                 if side == "oracle"
                 else f"{side}, A {a:g}, TAU {tau:g}"
             )
-            print(f"| {name} | {label} | {cells} | {np.mean(list(scores.values())):.1f} |", flush=True)
+            print(f"| {name} | {label} | {cells} | {np.mean(list(scores.values())):.1f} | {e1} |", flush=True)
 
 
 if __name__ == "__main__":
