@@ -79,12 +79,10 @@ def drawn(table: torch.Tensor, weights: dict[str, tuple[list[int], torch.Tensor]
 
 def apply(model: RPRAE, own: torch.Tensor, fold: Fold, side: str, a: float, tau: float) -> None:
     weights = own_group(fold) if side == "oracle" else neighbour_weights(own, fold, tau)
-    model.token_vectors.copy_(drawn(own, weights, a) if side in ("input", "oracle") else own)
-    model.token_table = (  # type: ignore[method-assign]
-        (lambda noise=None: drawn(RPRAE.token_table(model, noise), weights, a))
-        if side == "output"
-        else (lambda noise=None: RPRAE.token_table(model, noise))
-    )
+    model.token_vectors.copy_(own if side == "output" else drawn(own, weights, a))
+    model.__dict__.pop("token_table", None)  # the class's own, unless drawn on its output below
+    if side == "output":
+        model.token_table = lambda noise=None: drawn(RPRAE.token_table(model, noise), weights, a)  # type: ignore[method-assign]
 
 
 def main() -> None:
@@ -104,14 +102,13 @@ def main() -> None:
     for path in args.checkpoints:
         model, meta = checkpoint.load_model(path)
         fold, agent, own = Fold(meta.fold), ModelAgent(model), model.token_vectors.clone()
-        name = f"{meta.model} {meta.embeddings['name'].split(' ')[0]} fold {meta.fold} seed {meta.seed}"
+        name = span_probe.run_name(meta)
         sides = ["input", "output"] if model.retrofit is not None else ["input"]
         configs = [("input", (0.0, 1.0))] + [("oracle", (a, 1.0)) for a in args.oracle]
         for side, (a, tau) in configs + [(s, p) for p in priors for s in sides]:
             with torch.no_grad():
                 apply(model, own, fold, side, a, tau)
             scores = span_probe.held_out_proxy(agent, fold, sequences)
-            cells = " | ".join(f"{w} {p:.0f}" for w, p in scores.items())
             described = evaluate.experiment1(agent, sequences)
             e1 = " / ".join(
                 f"{100 * np.mean([c.success for c in described if sequences[c.index].split == split]):.1f}"
@@ -124,7 +121,7 @@ def main() -> None:
                 if side == "oracle"
                 else f"{side}, A {a:g}, TAU {tau:g}"
             )
-            print(f"| {name} | {label} | {cells} | {np.mean(list(scores.values())):.1f} | {e1} |", flush=True)
+            print(span_probe.row(name, label, scores, e1), flush=True)
 
 
 if __name__ == "__main__":

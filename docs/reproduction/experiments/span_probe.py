@@ -47,6 +47,16 @@ def held_out_proxy(agent: ModelAgent, fold: Fold, sequences: list[Recording]) ->
     return {w: 100 * float(np.mean(v)) for w, v in sorted(hits.items())}
 
 
+def run_name(meta: checkpoint.Meta) -> str:
+    return f"{meta.model} {meta.embeddings['name'].split(' ')[0]} fold {meta.fold} seed {meta.seed}"
+
+
+def row(name: str, label: str, scores: dict[str, float], *extra: str) -> str:
+    """One table row: the held-out words' proxies, their mean, and any `extra` cells."""
+    cells = " | ".join(f"{w} {p:.0f}" for w, p in scores.items())
+    return " | ".join([f"| {name}", label, cells, f"{np.mean(list(scores.values())):.1f}", *extra]) + " |"
+
+
 def projected(vectors: torch.Tensor, fold: Fold, keep_norm: bool) -> torch.Tensor:
     """`vectors` with each held-out row replaced by its projection onto the trained tokens' span."""
     v = vectors.double()
@@ -71,19 +81,17 @@ def main() -> None:
     for path in args.checkpoints:
         model, meta = checkpoint.load_model(path)
         fold, agent, own = Fold(meta.fold), ModelAgent(model), model.token_vectors.clone()
-        name = f"{meta.model} {meta.embeddings['name'].split(' ')[0]} fold {meta.fold} seed {meta.seed}"
-        kept = torch.linalg.norm(projected(own, fold, keep_norm=False), dim=1) / torch.linalg.norm(own, dim=1)
+        name, in_span = run_name(meta), projected(own, fold, keep_norm=False)
+        kept = torch.linalg.norm(in_span, dim=1) / torch.linalg.norm(own, dim=1)
         cells = " | ".join(f"{w} {kept[INDEX[w]]:.2f}" for w in sorted(fold.unseen))
         print(f"| {name} | the norm's share in the span | {cells} | |")
         for label, table in (
             ("own vector", own),
-            ("in the span", projected(own, fold, keep_norm=False)),
+            ("in the span", in_span),
             ("in the span, its norm", projected(own, fold, keep_norm=True)),
         ):
             model.token_vectors.copy_(table)
-            scores = held_out_proxy(agent, fold, sequences)
-            cells = " | ".join(f"{w} {p:.0f}" for w, p in scores.items())
-            print(f"| {name} | {label} | {cells} | {np.mean(list(scores.values())):.1f} |", flush=True)
+            print(row(name, label, held_out_proxy(agent, fold, sequences)), flush=True)
 
 
 if __name__ == "__main__":
