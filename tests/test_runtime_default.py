@@ -53,6 +53,13 @@ def test_a_command_with_words_never_paired_with_actions_is_grounded():
     assert [default.model().manifest.groups[g.nearest] for g in crimson.grounding] == ["push", "red", "fast"]
 
 
+def test_the_shipped_neighbour_prior_draws_new_verbs_and_adverbs_but_never_a_trained_word():
+    prior = default.model().manifest.neighbour_prior
+    assert prior is not None and set(prior.parts) == {"verb", "adverb"} and "thesaurus" in prior.chosen_on
+    assert rprae_rt.act("press red quickly").drawn == ("press",)  # press: outside Table I, read as a verb
+    assert rprae_rt.act("shove red quickly").drawn == ()  # every Table I word was trained on
+
+
 def test_a_weakly_grounded_word_is_refused_with_its_best_guesses_unless_not_strict():
     threshold = default.model().manifest.refusal.threshold
     with pytest.raises(ValueError, match=r"'push vermilion fast' is refused: .* read 'vermilion' at similarity 0\.5"):

@@ -46,6 +46,14 @@ def test_a_refusal_threshold_is_optional():
     assert -1.0 <= Manifest.from_dict(SHIPPED).refusal.threshold <= 1.0
 
 
+def test_a_neighbour_prior_is_optional_and_reads_back():
+    assert Manifest.from_dict(edited("neighbour_prior", None)).neighbour_prior is None
+    d = edited("neighbour_prior", {"parts": {"verb": {"share": 0.75, "temperature": 0.05}}, "chosen_on": "x"})
+    m = Manifest.from_dict(d)
+    assert m.neighbour_prior is not None and m.neighbour_prior.parts["verb"].share == 0.75
+    assert m.to_dict() == d
+
+
 def test_a_word_encoder_is_optional_and_names_two_of_the_files():
     assert Manifest.from_dict(edited("word_encoder", None)).word_encoder is None
     encoder = Manifest.from_dict(SHIPPED).word_encoder
@@ -99,6 +107,27 @@ def test_a_word_encoder_is_optional_and_names_two_of_the_files():
         ("refusal:threshold", 2, r"refusal.threshold must be a cosine in \[-1, 1\], got 2"),
         ("refusal:threshold", "0.5", r"refusal.threshold must be a cosine"),
         ("refusal:chosen_on", None, "refusal must be an object with threshold and chosen_on"),
+        ("neighbour_prior", {"parts": {}}, "neighbour_prior must be an object with parts and chosen_on"),
+        (
+            "neighbour_prior",
+            {"parts": {"verb": {"share": 0.5}}, "chosen_on": "x"},
+            r"neighbour_prior.parts\['verb'\] must be an object with share and temperature",
+        ),
+        (
+            "neighbour_prior",
+            {"parts": {"verb": {"share": -0.1, "temperature": 0.1}}, "chosen_on": "x"},
+            r"neighbour_prior.parts\['verb'\].share must be in \[0, 1\], got -0.1",
+        ),
+        (
+            "neighbour_prior",
+            {"parts": {"verb": {"share": 0.5, "temperature": float("inf")}}, "chosen_on": "x"},
+            "temperature must be a finite number > 0, got inf",
+        ),
+        (
+            "neighbour_prior",
+            {"parts": {"noun": {"share": 0.5, "temperature": 0.1}}, "chosen_on": "x"},
+            "neighbour_prior.parts: 'noun' not in parts_of_speech",
+        ),
     ],
 )
 def test_a_bad_field_is_named(path, value, message):

@@ -257,3 +257,23 @@ assert not any(k.split(".")[0] in ("torch", "rprae_train") for k in sys.modules 
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr
     assert int(res.stdout.split()[0]) >= 2
+
+
+def test_a_neighbour_prior_draws_only_the_untrained_words(tiny_bundle):
+    from rprae_rt import neighbour_prior
+
+    m = rprae_rt.load(tiny_bundle[1])
+    images = np.asarray([m.manifest.scenes["red,yellow"]] * 2, np.float32)
+    starts = np.asarray([m.manifest.initial_posture] * 2, np.float32)
+    commands = [("push", "red", "fast"), ("shove", "red", "fast")]  # fold 2 held shove out
+    plain = m.act_batch(commands, images, starts)
+    m.neighbour_prior = neighbour_prior.parse("verb=1/0.01", "test")
+    drawn = m.act_batch(commands, images, starts)
+    np.testing.assert_array_equal(drawn[0], plain[0])
+    assert drawn[1].shape != plain[1].shape or not np.array_equal(drawn[1], plain[1])
+    a = m.act("fast shove red")
+    assert a.words == ("shove", "red", "fast") and a.drawn == ("shove",)
+    np.testing.assert_array_equal(a.joints, drawn[1])
+    assert m.act("push red fast").drawn == ()
+    m.neighbour_prior = None
+    np.testing.assert_array_equal(m.act("shove red fast").joints, plain[1])

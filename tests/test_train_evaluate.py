@@ -145,6 +145,16 @@ def test_by_unseen_word_names_the_verb_a_held_out_verb_was_acted_as(subset):
 
 
 @pytest.mark.nao
+def test_experiment2_may_act_some_descriptions_and_still_search_every_recording(subset):
+    fold = Fold(2)
+    kept = evaluate.experiment2(
+        ReplayAgent(subset), subset, fold, acting=lambda s, d: s.split == "test" and "drag" in d
+    )
+    assert {subset[c.index].split for c in kept} == {"test"} and all("drag" in c.description for c in kept)
+    assert len(kept) == 6 * 25 and all(c.achieved for c in kept)  # 6 test pull patterns x 5 x 5 other words
+
+
+@pytest.mark.nao
 def test_always_the_wrong_speed_scores_zero_on_metric_2(subset):
     e2 = evaluate.experiment2(ReplayAgent(subset, wrong_speed=True), subset[::6], Fold(1))
     assert not any(c.speed_success for c in e2)
@@ -235,3 +245,26 @@ def test_evaluate_command_prints_the_tables_and_writes_json(tmp_path):
         "gradually",
         "swiftly",
     }
+
+
+def test_a_neighbour_prior_draws_the_held_out_rows_only_and_is_recorded(tmp_path):
+    import torch
+
+    from rprae_rt import neighbour_prior
+    from rprae_train import checkpoint, config, embeddings, train
+    from rprae_train.synonyms import TOKENS
+
+    import fake_nao
+
+    root = fake_nao.write(tmp_path / "nao", patterns=(0, 1, 3, 2, 40))
+    emb = embeddings.load(fake_nao.write_embeddings(tmp_path / "emb.txt"))
+    t = train.Trainer(train.Run("prae", config.preset("tiny", model="prae", embed_dim=8), 3, 0, emb), nao.load(root))
+    checkpoint.save(tmp_path / "c.pt", t.state())
+    model, fold = checkpoint.load_model(tmp_path / "c.pt")[0], Fold(3)
+    before = model.token_vectors.clone()
+    evaluate.draw_held_out(model, fold, neighbour_prior.parse("verb=1/0.01", "test"))
+    changed = {TOKENS[i] for i in torch.nonzero((model.token_vectors != before).any(dim=1)).flatten().tolist()}
+    assert changed == {"tug", "slip", "thrust"}  # fold 3's held-out verbs; adjectives and adverbs not named
+    result = evaluate.checkpoint_report(tmp_path / "c.pt", nao.load(root), neighbour_prior.parse("adverb=0.5/0.1", "x"))
+    assert result["neighbour_prior"] == {"parts": {"adverb": {"share": 0.5, "temperature": 0.1}}, "chosen_on": "x"}
+    assert "neighbour_prior" not in evaluate.checkpoint_report(tmp_path / "c.pt", nao.load(root))

@@ -76,6 +76,7 @@ def _act(args: argparse.Namespace) -> int:
                 {
                     "words": action.words,
                     "ignored": action.ignored,
+                    "drawn": action.drawn,
                     "grounding": [dataclasses.asdict(g) for g in action.grounding],
                     "steps": action.steps,
                     "arm_motion": moves,
@@ -89,6 +90,8 @@ def _act(args: argparse.Namespace) -> int:
             print(f"  {g.why()}")
         if action.ignored:
             print(f"  ignored: {', '.join(action.ignored)}")
+        if action.drawn:
+            print(f"  drawn toward their trained neighbours (the bundle's neighbour prior): {', '.join(action.drawn)}")
         motion = ", ".join(f"{arm} arm {m:.2f}" for arm, m in moves.items())
         print(f"{action.steps} steps; largest change of a joint from the initial posture: {motion}")
         np.set_printoptions(precision=3, suppress=True, linewidth=120)

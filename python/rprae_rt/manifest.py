@@ -18,6 +18,7 @@ _OPTIONAL = (
     "object_nouns",
     "word_encoder",
     "refusal",
+    "neighbour_prior",
     "training",
     "evaluation",
 )  # absent from older bundles of this format
@@ -67,6 +68,39 @@ class Refusal:
 
 
 @dataclass(frozen=True)
+class Draw:
+    """How far one part of speech's untrained words are drawn toward their trained neighbours."""
+
+    share: float  # in [0, 1]: 0 leaves the word as it is, 1 replaces it by its neighbours' weighted mean
+    temperature: float  # > 0, of the softmax over centred cosines: small picks the nearest trained word
+
+
+@dataclass(frozen=True)
+class NeighbourPrior:
+    """rprae_rt.neighbour_prior: untrained words drawn toward trained ones, per part of speech."""
+
+    parts: dict[str, Draw]  # a part of speech not named is not drawn
+    chosen_on: str  # how, in words
+
+    @classmethod
+    def from_dict(cls, d: Any) -> NeighbourPrior:
+        if not isinstance(d, dict) or set(d) != {"parts", "chosen_on"} or not isinstance(d["parts"], dict):
+            raise ManifestError(f"neighbour_prior must be an object with parts and chosen_on, got {_short(d)}")
+        parts = {}
+        for part, draw in d["parts"].items():
+            name = f"neighbour_prior.parts[{part!r}]"
+            if not isinstance(draw, dict) or set(draw) != {"share", "temperature"}:
+                raise ManifestError(f"{name} must be an object with share and temperature, got {_short(draw)}")
+            share, temperature = draw["share"], draw["temperature"]
+            if not _number(share) or not 0.0 <= share <= 1.0:
+                raise ManifestError(f"{name}.share must be in [0, 1], got {share!r}")
+            if not _number(temperature) or not 0.0 < temperature < math.inf:
+                raise ManifestError(f"{name}.temperature must be a finite number > 0, got {temperature!r}")
+            parts[_string(part, "neighbour_prior part")] = Draw(float(share), float(temperature))
+        return cls(parts, _string(d["chosen_on"], "neighbour_prior.chosen_on"))
+
+
+@dataclass(frozen=True)
 class Manifest:
     format_version: int
     opset: int
@@ -86,6 +120,7 @@ class Manifest:
     object_nouns: list[str] = field(default_factory=list)  # what a command may call the object; ignored in reading
     word_encoder: WordEncoder | None = None  # without one, a command may only use the words of the table
     refusal: Refusal | None = None  # without one, act() acts on any grounding
+    neighbour_prior: NeighbourPrior | None = None  # without one, untrained words are acted as embedded
     training: dict[str, Any] = field(default_factory=dict)
     evaluation: dict[str, Any] = field(default_factory=dict)
 
@@ -136,6 +171,9 @@ class Manifest:
             object_nouns=_strings(d, "object_nouns", unique=True, empty=True) if "object_nouns" in d else [],
             word_encoder=None if d.get("word_encoder") is None else WordEncoder.from_dict(d["word_encoder"], files),
             refusal=None if d.get("refusal") is None else Refusal.from_dict(d["refusal"]),
+            neighbour_prior=None
+            if d.get("neighbour_prior") is None
+            else NeighbourPrior.from_dict(d["neighbour_prior"]),
             training=_mapping(d, "training", _string, lambda v, n: v) if "training" in d else {},
             evaluation=_mapping(d, "evaluation", _string, lambda v, n: v) if "evaluation" in d else {},
         )
@@ -162,6 +200,10 @@ class Manifest:
                 raise ManifestError(
                     f"scenes: key {key!r} must be 'left,right' with two of the colors {', '.join(self.colors)}"
                 )
+        if self.neighbour_prior is not None:
+            _subset(
+                list(self.neighbour_prior.parts), set(self.parts_of_speech), "neighbour_prior.parts", "parts_of_speech"
+            )
         for w in self.object_nouns:
             if w != w.lower() or w in self.groups:
                 raise ManifestError(f"object_nouns: {w!r} must be a lowercase word outside the synonym table")
@@ -169,6 +211,10 @@ class Manifest:
             raise ManifestError("files must not list manifest.json itself")
         if not self.embedding_dim:
             raise ManifestError("bos_eos is empty: the embedding dimension must be at least 1")
+
+
+def _number(v: Any) -> bool:
+    return not isinstance(v, bool) and isinstance(v, (int, float))
 
 
 def _int(d: dict[str, Any], name: str, minimum: int) -> int:

@@ -14,10 +14,10 @@ from typing import Any
 
 import numpy as np
 
-from rprae_rt import _arrays, reading, separation
+from rprae_rt import _arrays, neighbour_prior, reading, separation
 from rprae_rt._arrays import unit_rows
 from rprae_rt.bundle import GRAPHS, Bundle, read
-from rprae_rt.manifest import N_JOINTS
+from rprae_rt.manifest import N_JOINTS, NeighbourPrior
 from rprae_rt.reading import Grounding
 from rprae_rt.word_encoder import WordEncoder
 
@@ -33,9 +33,12 @@ class Action:
     words: tuple[str, ...]  # the word of each part of speech, in the bundle's command order
     grounding: tuple[Grounding, ...]  # how each of `words` was read
     ignored: tuple[str, ...] = ()  # the command's function words and object nouns
+    drawn: tuple[str, ...] = ()  # the words of `words` acted through the neighbour prior (rprae_rt.neighbour_prior)
 
 
 class Model:
+    """`neighbour_prior` (the manifest's, or None) may be replaced, e.g. by rprae_rt.neighbour_prior.parse(...)."""
+
     def __init__(self, bundle: Bundle, threads: int = 1) -> None:
         import onnxruntime as ort
 
@@ -60,7 +63,10 @@ class Model:
         self._slots = list(m.parts_of_speech)
         self._ignorable = reading.ignorable(m.object_nouns)
         self._reads_as = {w: (g, m.part_of_speech(g)) for w, g in m.groups.items()}  # word -> (group, part of speech)
+        self.neighbour_prior: NeighbourPrior | None = m.neighbour_prior
         pretrained = self._embed(self._trained)
+        self._pretrained = pretrained
+        self._trained_parts = [self._reads_as[w][1] for w in self._trained]
         self._pretrained_centre = pretrained.mean(axis=0)
         self._pretrained_unit = unit_rows(pretrained - self._pretrained_centre)
         trained = self._retrofit(pretrained)
@@ -75,9 +81,6 @@ class Model:
         out: list[np.ndarray] = self._sessions[graph].run(None, feeds)
         return out
 
-    def _vector(self, word: str) -> np.ndarray:
-        return np.asarray(self._vectors[self._index[word]], np.float32)
-
     def _embed(self, words: Sequence[str]) -> np.ndarray:
         """Pre-trained vectors (len(words), E): the table's, or the word encoder's for the words it lacks."""
         out = np.empty((len(words), self.manifest.embedding_dim), np.float32)
@@ -91,6 +94,19 @@ class Model:
         if outside:
             out[outside] = self.word_encoder()([words[k] for k in outside])
         return out
+
+    def _drawn(self, vectors: np.ndarray, words: Sequence[str], parts: Sequence[str]) -> tuple[np.ndarray, list[int]]:
+        """Pre-trained vectors (N, E) of `words` (each of part of speech `parts[i]`) with the untrained ones drawn
+        by the neighbour prior, and which rows changed."""
+        prior, trained = self.neighbour_prior, set(self._trained)
+        rows = [k for k, w in enumerate(words) if prior and w not in trained and parts[k] in prior.parts]
+        if prior is None or not rows:
+            return vectors, []
+        out = vectors.copy()
+        out[rows] = neighbour_prior.draw(
+            vectors[rows], [parts[k] for k in rows], self._pretrained, self._trained_parts, prior
+        )
+        return out, rows
 
     def word_encoder(self) -> WordEncoder:
         """The bundle's word encoder, loaded on first use; ValueError when the bundle has none."""
@@ -201,7 +217,8 @@ class Model:
         scene = _colors(scene)
         image = self._image(scene)
         words, ignored = self._read(text)
-        embedded = self._retrofit(np.concatenate([self._bos[None], self._embed(words)]))  # row by row
+        pretrained = np.concatenate([self._bos[None], self._embed(words)])
+        embedded = self._retrofit(pretrained)  # row by row
         grounding = self._ground(words, embedded[1:])
         roles = reading.assign(grounding, self._slots, text)
         if strict and self.manifest.refusal is not None:
@@ -213,15 +230,23 @@ class Model:
                     f"{color.word!r} reads as {color.group}, which is not in the scene ({scene[0]}, {scene[1]})"
                 )
         rows = [0, *[1 + grounding.index(g) for g in roles]]
+        # the prior acts on the words as read: their grounding and refusal are of the undrawn vectors
+        vectors, drawn = self._drawn(pretrained[rows[1:]], [g.word for g in roles], [g.part_of_speech for g in roles])
+        if drawn:
+            embedded = self._retrofit(np.concatenate([self._bos[None], vectors]))
+            rows = list(range(len(rows)))
         joints = self._generate(embedded[rows][None], image[None], self._start[None])[0]
-        return Action(joints, len(joints), tuple(g.word for g in roles), roles, tuple(ignored))
+        words_acted = tuple(g.word for g in roles)
+        return Action(joints, len(joints), words_acted, roles, tuple(ignored), tuple(words_acted[k] for k in drawn))
 
     def act_batch(self, commands: Sequence[Sequence[str]], images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
-        """B commands (3 known words each), initial images (B, 10), initial postures (B, 10) ->
-        B trajectories (T_i, 10) float32. `act` for many at once, without its checks (for evaluation)."""
+        """B commands (one word per part of speech each, in command order), initial images (B, 10), initial
+        postures (B, 10) -> B trajectories (T_i, 10) float32. `act` for many at once, each word taken as its
+        slot's part of speech, without reading, grounding or checks (for evaluation)."""
         if not commands:
             return []
-        vectors = np.stack([np.stack([self._bos, *[self._vector(w) for w in c]]) for c in commands])
+        parts = list(self._slots)
+        vectors = np.stack([np.stack([self._bos, *self._drawn(self._embed(c), c, parts)[0]]) for c in commands])
         embedded = self._retrofit(vectors.reshape(-1, vectors.shape[2])).reshape(vectors.shape)
         return self._generate(embedded, np.asarray(images, np.float32), np.asarray(starts, np.float32))
 

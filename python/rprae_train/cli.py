@@ -244,7 +244,34 @@ def register_evaluate(sub: Any) -> None:
     p.add_argument("--checkpoint", required=True)
     p.add_argument("--data", help="the NAO dataset (PRAE layout); default $RPRAE_DATA")
     p.add_argument("--json", help="also write the summary here")
+    _add_neighbour_prior(p, "act and describe the fold's held-out words through this neighbour prior")
     p.set_defaults(run=_needs_training_tools(evaluate_command))
+
+
+def _add_neighbour_prior(p: argparse.ArgumentParser, what: str) -> None:
+    p.add_argument(
+        "--neighbour-prior",
+        type=_neighbour_prior,
+        help=f"{what}: a bundle folder (its manifest's), 'none', or part=share/temperature,... "
+        "(e.g. verb=0.75/0.02; rprae_rt.neighbour_prior)",
+    )
+
+
+def _neighbour_prior(value: str) -> Any:
+    from rprae_rt import neighbour_prior
+    from rprae_rt.bundle import read_manifest
+
+    if value == "none":
+        return "none"
+    if Path(value).is_dir():
+        prior = read_manifest(Path(value) / "manifest.json").neighbour_prior
+        if prior is None:
+            raise argparse.ArgumentTypeError(f"{value}: its manifest has no neighbour_prior")
+        return prior
+    try:
+        return neighbour_prior.parse(value, "given on the command line")
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
 
 
 def evaluate_command(args: argparse.Namespace) -> int:
@@ -254,7 +281,8 @@ def evaluate_command(args: argparse.Namespace) -> int:
     from rprae_train import evaluate
     from rprae_train.results import N_UNSEEN
 
-    result = evaluate.checkpoint_report(args.checkpoint, nao.load(args.data))
+    prior = None if args.neighbour_prior in (None, "none") else args.neighbour_prior
+    result = evaluate.checkpoint_report(args.checkpoint, nao.load(args.data), prior)
     meta = result["run"]
     print(
         f"{meta['model']} fold {meta['fold']} ({meta['preset']}, {meta['embeddings']['name']}, "
@@ -480,19 +508,30 @@ def register_synonyms(sub: Any) -> None:
     p.add_argument("--bundle", help="an exported bundle folder; default: the model shipped with rprae")
     p.add_argument("--data", help="the NAO dataset (PRAE layout); default $RPRAE_DATA")
     p.add_argument("--failures", action="store_true", help="also list every command that failed, and why")
+    _add_neighbour_prior(p, "instead of the bundle's own")
     p.set_defaults(run=_needs_training_tools(synonyms_command))
 
 
+def _prior_line(prior: Any) -> str:
+    if prior is None:
+        return "none"
+    return ", ".join(f"{p} {d.share:g}/{d.temperature:g}" for p, d in prior.parts.items()) or "none drawn"
+
+
 def synonyms_command(args: argparse.Namespace) -> int:
+    import rprae_rt
     from rprae_rt import nao, reading
     from rprae_rt.default import model
     from rprae_train import synonyms_check
     from rprae_train.synonyms import GROUPS
 
-    m = model(args.bundle)
+    m = rprae_rt.load(model(args.bundle).bundle.path)  # its own Model: the prior below is not the shared one's
+    if args.neighbour_prior is not None:
+        m.neighbour_prior = None if args.neighbour_prior == "none" else args.neighbour_prior
     thesaurus = reading.thesaurus(Path(args.thesaurus), GROUPS)
     outcomes = synonyms_check.run(m, synonyms_check.commands(thesaurus, m.scenes), nao.load(args.data))
     print(f"{m.bundle.path}: {len(outcomes)} commands over {len(m.scenes)} scenes, {args.thesaurus}")
+    print(f"neighbour prior: {_prior_line(m.neighbour_prior)}")
     by_count: dict[str, list[Any]] = {}
     by_parts: dict[str, list[Any]] = {}
     for o in outcomes:
@@ -540,6 +579,39 @@ def set_threshold_command(args: argparse.Namespace) -> int:
     threshold, chosen_on = refusal.choose(samples)
     refusal.set_threshold(Path(args.bundle), Refusal(threshold, chosen_on))
     print(f"{args.bundle}: refusal threshold {threshold:.4f} ({chosen_on})")
+    return 0
+
+
+def register_set_neighbour_prior(sub: Any) -> None:
+    p = sub.add_parser(
+        "set-neighbour-prior",
+        help="a bundle's neighbour prior, chosen per part of speech on a thesaurus's words (outside every fold)",
+    )
+    p.add_argument("bundle", help="the bundle folder whose manifest gets the prior")
+    p.add_argument("--thesaurus", required=True, help="a JSON file of words by group, e.g. tests/data/thesaurus.json")
+    p.add_argument("--data", help="the NAO dataset (PRAE layout); default $RPRAE_DATA")
+    p.set_defaults(run=_needs_training_tools(set_neighbour_prior_command))
+
+
+def set_neighbour_prior_command(args: argparse.Namespace) -> int:
+    import dataclasses
+
+    import rprae_rt
+    from rprae_rt import nao, reading
+    from rprae_train import prior_choice
+    from rprae_train.export import write_manifest
+    from rprae_train.synonyms import GROUPS
+
+    m = rprae_rt.load(args.bundle)
+    found = prior_choice.trials(m, reading.thesaurus(Path(args.thesaurus), GROUPS), nao.load(args.data))
+    print("| part of speech | share | temperature | commands | achieved (proxy, words in their slots) |")
+    print("|---|---|---|---|---|")
+    for t in found:
+        print(f"| {t.part} | {t.draw.share:g} | {t.draw.temperature:g} | {t.commands} | {t.achieved:.1%} |")
+    prior = prior_choice.choose(found, args.thesaurus)
+    path = Path(args.bundle) / "manifest.json"
+    write_manifest(path, dataclasses.replace(m.manifest, neighbour_prior=prior))
+    print(f"\n{args.bundle}: neighbour prior {_prior_line(prior)} ({prior.chosen_on})")
     return 0
 
 

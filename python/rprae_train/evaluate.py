@@ -9,9 +9,9 @@ how many of their words the fold held out) and scores Metrics 1-3 (see
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, Protocol
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass
+from typing import TYPE_CHECKING, Protocol, cast
 
 import numpy as np
 
@@ -33,6 +33,7 @@ from rprae_train.results import (
 )
 
 if TYPE_CHECKING:
+    from rprae_rt.manifest import NeighbourPrior
     from rprae_train.model import RPRAE
 
 
@@ -101,9 +102,16 @@ def experiment1(agent: Agent, sequences: list[Recording], batch: int = 512) -> l
     return out
 
 
-def experiment2(agent: Agent, sequences: list[Recording], fold: Fold, batch: int = 2048) -> list[ActCase]:
-    """Every description of every sequence; the proxy searches all `sequences` as recordings."""
-    jobs = [(i, d) for i, s in enumerate(sequences) for d in fold.descriptions(s)]
+def experiment2(
+    agent: Agent,
+    sequences: list[Recording],
+    fold: Fold,
+    batch: int = 2048,
+    acting: Callable[[Recording, Description], bool] | None = None,
+) -> list[ActCase]:
+    """Every description of every sequence (or those `acting` keeps); the proxy searches all `sequences` as
+    recordings."""
+    jobs = [(i, d) for i, s in enumerate(sequences) for d in fold.descriptions(s) if acting is None or acting(s, d)]
     recordings = [s.joints for s in sequences]
     patterns = [s.pattern for s in sequences]
     out: list[ActCase] = []
@@ -262,19 +270,52 @@ def report(agent: Agent, sequences: list[Recording], fold: Fold) -> Evaluation:
     }
 
 
-def checkpoint_report(path: str | os.PathLike[str], sequences: list[Recording]) -> CheckpointEvaluation:
-    """`report` of a checkpoint on its own fold, with `run`: the checkpoint's metadata."""
+def checkpoint_report(
+    path: str | os.PathLike[str], sequences: list[Recording], prior: NeighbourPrior | None = None
+) -> CheckpointEvaluation:
+    """`report` of a checkpoint on its own fold, with `run`: the checkpoint's metadata; with `prior`, its held-out
+    words acted and described through the neighbour prior (recorded in the result; `grounding` reads them undrawn)."""
     from rprae_train import checkpoint
     from rprae_train.agent import ModelAgent
 
     model, meta = checkpoint.load_model(path)
     fold = Fold(meta.fold)
-    return {
-        "run": meta.run_record(),
-        **report(ModelAgent(model), sequences, fold),
-        "grounding": grounding(model, fold),
-        "collapsed": collapsed(model, fold),
-    }
+    read, collapse = grounding(model, fold), collapsed(model, fold)  # of the words as embedded, before any drawing
+    if prior is not None:
+        draw_held_out(model, fold, prior)
+    out = cast(
+        CheckpointEvaluation,
+        {
+            "run": meta.run_record(),
+            **report(ModelAgent(model), sequences, fold),
+            "grounding": read,
+            "collapsed": collapse,
+        },
+    )
+    if prior is not None:
+        out["neighbour_prior"] = asdict(prior)
+    return out
+
+
+def draw_held_out(model: RPRAE, fold: Fold, prior: NeighbourPrior) -> None:
+    """The model's pre-trained vectors of the fold's held-out words, drawn toward its trained words in place
+    (rprae_rt.neighbour_prior); the trained words' rows are unchanged."""
+    import torch
+
+    from rprae_rt import neighbour_prior
+    from rprae_train.synonyms import TOKENS, group_of, part_of_speech
+
+    held_out, trained = sorted(fold.unseen), list(fold.trained_words)
+    table = model.token_vectors.numpy()
+    drawn = neighbour_prior.draw(
+        table[[TOKENS.index(w) for w in held_out]],
+        [part_of_speech(group_of(w)) for w in held_out],
+        table[[TOKENS.index(t) for t in trained]],
+        [part_of_speech(group_of(t)) for t in trained],
+        prior,
+    )
+    with torch.no_grad():
+        model.token_vectors[[TOKENS.index(w) for w in held_out]] = torch.from_numpy(drawn)
 
 
 def collapsed(model: RPRAE, fold: Fold) -> dict[str, list[float]]:

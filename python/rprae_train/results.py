@@ -88,6 +88,7 @@ class CheckpointEvaluation(Evaluation):
     run: dict[str, Any]  # checkpoint.Meta.run_record()
     grounding: list[Grounding]
     collapsed: dict[str, list[float]]  # RPRAE.collapsed_groups of the trained words: part -> [within, between]
+    neighbour_prior: NotRequired[dict[str, Any]]  # the prior its held-out words were drawn by, if any
 
 
 class RunResult(CheckpointEvaluation):
@@ -99,7 +100,7 @@ class RunResult(CheckpointEvaluation):
 
 
 # Fields added after evaluations were first committed: a report shows them where its runs have them.
-OPTIONAL = ("test_by_pattern", "collapsed")
+OPTIONAL = ("test_by_pattern", "collapsed", "neighbour_prior")
 
 
 def read(path: Path) -> RunResult:

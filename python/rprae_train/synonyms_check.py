@@ -12,6 +12,8 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass
 
+import numpy as np
+
 from rprae_rt.model import Model
 from rprae_rt.nao import Recording
 from rprae_train import metrics
@@ -55,13 +57,32 @@ def commands(thesaurus: dict[str, list[str]], scenes: list[tuple[str, str]]) -> 
 
 
 def run(model: Model, todo: list[Command], recordings: list[Recording]) -> list[Outcome]:
-    """Each command acted by `model` and scored against all `recordings`."""
+    """Each command acted by `model` (read as `act` reads a command) and scored against all `recordings`."""
     acted, refused = [], {}
     for c in todo:
         try:
             acted.append((c, model.act(c.text, c.scene).joints))
         except ValueError as e:
             refused[c] = str(e)
+    return _scored(acted, refused, todo, recordings)
+
+
+def run_in_slots(model: Model, todo: list[Command], recordings: list[Recording]) -> list[Outcome]:
+    """Each command acted with each word in its part of speech's slot, as Experiment 2 acts a description
+    (Model.act_batch: no reading, grounding or refusal), and scored against all `recordings`."""
+    m = model.manifest
+    images = np.asarray([m.scenes[",".join(c.scene)] for c in todo], np.float32)
+    starts = np.tile(np.asarray(m.initial_posture, np.float32), (len(todo), 1))
+    joints = model.act_batch([c.text.split() for c in todo], images, starts)
+    return _scored(list(zip(todo, joints)), {}, todo, recordings)
+
+
+def _scored(
+    acted: list[tuple[Command, np.ndarray]],
+    refused: dict[Command, str],
+    todo: list[Command],
+    recordings: list[Recording],
+) -> list[Outcome]:
     nearest = metrics.nearest_patterns(
         [j for _, j in acted], [r.joints for r in recordings], [r.pattern for r in recordings]
     )

@@ -20,7 +20,7 @@ import torch
 
 from rprae_rt import nao
 from rprae_rt.nao import Recording
-from rprae_train import checkpoint, metrics
+from rprae_train import checkpoint, evaluate
 from rprae_train.agent import ModelAgent
 from rprae_train.folds import Fold
 from rprae_train.synonyms import BOS_EOS, TOKENS
@@ -29,22 +29,11 @@ INDEX = {w: i for i, w in enumerate(TOKENS)}
 
 
 def held_out_proxy(agent: ModelAgent, fold: Fold, sequences: list[Recording]) -> dict[str, float]:
-    """Each held-out word's proxy over the test actions' descriptions that contain it (nearest among all)."""
-    jobs = [(s, d) for s in sequences if s.split == "test" for d in fold.descriptions(s) if set(d) & fold.unseen]
-    recordings, patterns = [s.joints for s in sequences], [s.pattern for s in sequences]
-    hits: dict[str, list[bool]] = {}
-    for start in range(0, len(jobs), 2048):
-        chunk = jobs[start : start + 2048]
-        seqs = [s for s, _ in chunk]
-        generated = agent.act(
-            [d for _, d in chunk], np.stack([s.image for s in seqs]), np.stack([s.joints[0] for s in seqs])
-        )
-        for (s, d), g, near in zip(chunk, generated, metrics.nearest_patterns(generated, recordings, patterns)):
-            arm = metrics.instructed_arm(s.color, s.left_color, s.right_color)
-            ok = metrics.proxy_achieved(int(near), len(g), s.verb, arm, s.speed)
-            for w in set(d) & fold.unseen:
-                hits.setdefault(w, []).append(ok)
-    return {w: 100 * float(np.mean(v)) for w, v in sorted(hits.items())}
+    """Each held-out word's proxy (%) over the test actions' descriptions that contain it (nearest among all)."""
+    cases = evaluate.experiment2(
+        agent, sequences, fold, acting=lambda s, d: s.split == "test" and bool(set(d) & fold.unseen)
+    )
+    return {w: 100 * r["proxy"] for w, r in evaluate.by_unseen_word(cases, fold).items()}
 
 
 def run_name(meta: checkpoint.Meta) -> str:
