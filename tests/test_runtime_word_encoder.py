@@ -22,7 +22,7 @@ def model():
 def test_the_shipped_encoder_gives_the_tables_vectors(model):
     words = list(np.random.default_rng(0).choice(model.manifest.words, 300, replace=False))
     encoded = model.word_encoder()(words)
-    table = np.stack([model._vector(w) for w in words])
+    table = model._embed(words)  # every one of them is in the table
     cos = (encoded * table).sum(1) / np.linalg.norm(encoded, axis=1) / np.linalg.norm(table, axis=1)
     assert np.median(cos) >= 0.985 and cos.min() >= 0.95  # int8 weights; 0.989 / 0.975 over all 384 dimensions
 
