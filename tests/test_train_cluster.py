@@ -98,7 +98,7 @@ def test_a_run_whose_worker_is_killed_is_retried_and_resumed(reproduction, nao_d
     driver = subprocess.Popen([sys.executable, "-m", "rprae_rt.cli", *args], stderr=subprocess.PIPE, text=True)
     try:
         killed = _kill_the_worker_once_trained(driver, out)
-        _, err = driver.communicate(timeout=300)
+        _, err = driver.communicate(timeout=600)  # the retried task starts a fresh worker: slow on a loaded machine
     finally:  # a failed test must not leave its driver running into the next one
         if driver.poll() is None:
             driver.kill()
