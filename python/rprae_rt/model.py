@@ -230,14 +230,12 @@ class Model:
                     f"{color.word!r} reads as {color.group}, which is not in the scene ({scene[0]}, {scene[1]})"
                 )
         rows = [0, *[1 + grounding.index(g) for g in roles]]
+        acted = tuple(g.word for g in roles)
         # the prior acts on the words as read: their grounding and refusal are of the undrawn vectors
-        vectors, drawn = self._drawn(pretrained[rows[1:]], [g.word for g in roles], [g.part_of_speech for g in roles])
-        if drawn:
-            embedded = self._retrofit(np.concatenate([self._bos[None], vectors]))
-            rows = list(range(len(rows)))
-        joints = self._generate(embedded[rows][None], image[None], self._start[None])[0]
-        words_acted = tuple(g.word for g in roles)
-        return Action(joints, len(joints), words_acted, roles, tuple(ignored), tuple(words_acted[k] for k in drawn))
+        vectors, drawn = self._drawn(pretrained[rows[1:]], acted, [g.part_of_speech for g in roles])
+        sequence = self._retrofit(np.concatenate([self._bos[None], vectors])) if drawn else embedded[rows]
+        joints = self._generate(sequence[None], image[None], self._start[None])[0]
+        return Action(joints, len(joints), acted, roles, tuple(ignored), tuple(acted[k] for k in drawn))
 
     def act_batch(self, commands: Sequence[Sequence[str]], images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
         """B commands (one word per part of speech each, in command order), initial images (B, 10), initial
