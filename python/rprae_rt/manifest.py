@@ -62,7 +62,7 @@ class Refusal:
         if not isinstance(d, dict) or set(d) != {"threshold", "chosen_on"}:
             raise ManifestError(f"refusal must be an object with threshold and chosen_on, got {_short(d)}")
         t = d["threshold"]
-        if isinstance(t, bool) or not isinstance(t, (int, float)) or not -1.0 <= t <= 1.0:
+        if not _number(t) or not -1.0 <= t <= 1.0:
             raise ManifestError(f"refusal.threshold must be a cosine in [-1, 1], got {t!r}")
         return cls(float(t), _string(d["chosen_on"], "refusal.chosen_on"))
 
@@ -226,7 +226,7 @@ def _int(d: dict[str, Any], name: str, minimum: int) -> int:
 
 def _probability(d: dict[str, Any], name: str) -> float:
     v = d[name]
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 < v < 1.0:
+    if not _number(v) or not 0.0 < v < 1.0:
         raise ManifestError(f"{name} must be a probability strictly between 0 and 1, got {v!r}")
     return float(v)
 
@@ -254,7 +254,7 @@ def _floats(d: dict[str, Any], name: str, length: int | None = None) -> list[flo
         want = f"{length} numbers" if length is not None else "a list of numbers"
         raise ManifestError(f"{name} must be {want}, got {_short(v)}")
     for k, x in enumerate(v):
-        if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
+        if not _number(x) or not math.isfinite(x):
             raise ManifestError(f"{name}[{k}] must be a finite number, got {x!r}")
     return [float(x) for x in v]
 

@@ -60,6 +60,7 @@ class Model:
         self._scenes = {_scene_key(k): np.asarray(v, np.float32) for k, v in m.scenes.items()}
         self._start = np.asarray(m.initial_posture, np.float32)
         self._trained = list(m.trained_words)
+        self._trained_set = frozenset(self._trained)
         self._slots = list(m.parts_of_speech)
         self._ignorable = reading.ignorable(m.object_nouns)
         self._reads_as = {w: (g, m.part_of_speech(g)) for w, g in m.groups.items()}  # word -> (group, part of speech)
@@ -98,7 +99,7 @@ class Model:
     def _drawn(self, vectors: np.ndarray, words: Sequence[str], parts: Sequence[str]) -> tuple[np.ndarray, list[int]]:
         """Pre-trained vectors (N, E) of `words` (each of part of speech `parts[i]`) with the untrained ones drawn
         by the neighbour prior, and which rows changed."""
-        prior, trained = self.neighbour_prior, set(self._trained)
+        prior, trained = self.neighbour_prior, self._trained_set
         rows = [k for k, w in enumerate(words) if prior and w not in trained and parts[k] in prior.parts]
         if prior is None or not rows:
             return vectors, []
@@ -243,8 +244,10 @@ class Model:
         slot's part of speech, without reading, grounding or checks (for evaluation)."""
         if not commands:
             return []
-        parts = list(self._slots)
-        vectors = np.stack([np.stack([self._bos, *self._drawn(self._embed(c), c, parts)[0]]) for c in commands])
+        words = [w for c in commands for w in c]  # all at once: one encoder call, one draw
+        drawn = self._drawn(self._embed(words), words, list(self._slots) * len(commands))[0]
+        bos = np.broadcast_to(self._bos, (len(commands), 1, len(self._bos)))
+        vectors = np.concatenate([bos, drawn.reshape(len(commands), -1, drawn.shape[1])], axis=1)
         embedded = self._retrofit(vectors.reshape(-1, vectors.shape[2])).reshape(vectors.shape)
         return self._generate(embedded, np.asarray(images, np.float32), np.asarray(starts, np.float32))
 

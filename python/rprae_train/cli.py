@@ -521,11 +521,10 @@ def _prior_line(prior: Any) -> str:
 def synonyms_command(args: argparse.Namespace) -> int:
     import rprae_rt
     from rprae_rt import nao, reading
-    from rprae_rt.default import model
     from rprae_train import synonyms_check
     from rprae_train.synonyms import GROUPS
 
-    m = rprae_rt.load(model(args.bundle).bundle.path)  # its own Model: the prior below is not the shared one's
+    m = rprae_rt.load(args.bundle or rprae_rt.DEFAULT_BUNDLE)  # its own Model: the prior below is not the shared one's
     if args.neighbour_prior is not None:
         m.neighbour_prior = None if args.neighbour_prior == "none" else args.neighbour_prior
     thesaurus = reading.thesaurus(Path(args.thesaurus), GROUPS)

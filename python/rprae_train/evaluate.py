@@ -306,16 +306,16 @@ def draw_held_out(model: RPRAE, fold: Fold, prior: NeighbourPrior) -> None:
     from rprae_train.synonyms import TOKENS, group_of, part_of_speech
 
     held_out, trained = sorted(fold.unseen), list(fold.trained_words)
-    table = model.token_vectors.numpy()
+    rows, table = [TOKENS.index(w) for w in held_out], model.token_vectors.numpy()
     drawn = neighbour_prior.draw(
-        table[[TOKENS.index(w) for w in held_out]],
+        table[rows],
         [part_of_speech(group_of(w)) for w in held_out],
         table[[TOKENS.index(t) for t in trained]],
         [part_of_speech(group_of(t)) for t in trained],
         prior,
     )
     with torch.no_grad():
-        model.token_vectors[[TOKENS.index(w) for w in held_out]] = torch.from_numpy(drawn)
+        model.token_vectors[rows] = torch.from_numpy(drawn)
 
 
 def collapsed(model: RPRAE, fold: Fold) -> dict[str, list[float]]:
