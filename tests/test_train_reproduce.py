@@ -394,3 +394,20 @@ def test_bad_arguments_are_named(nao_data, tmp_path, capsys):
     assert "--report is a file name" in capsys.readouterr().err
     assert cli.main([*base, "--device", "tpu"]) == 2
     assert "device must be cpu, cuda or cuda:N, got 'tpu'" in capsys.readouterr().err
+
+
+def test_the_report_lists_what_the_runs_trained_under(reproduction, tmp_path):
+    from rprae_train import environment, report, results
+    from rprae_train.plan import Settings, plan
+
+    runs = plan(["glove-6b-50d"], [4], "glove-6b-50d")
+    done = {
+        r.name: results.check(json.loads((reproduction / "runs" / r.name / "evaluation.json").read_text()), r.name)
+        for r in runs
+    }
+    here = environment.describe(environment.extended([], 0, environment.current()))
+    distances = {"same pattern": 1.0, "other speed": 2.0, "other": 3.0}
+    context = report.Context(Settings(tmp_path, tmp_path, "tiny"), runs, done, {}, 2, 60.0, distances)
+    assert f"{here} ({len(runs)} runs)." in report.render(context)
+    del done[runs[0].name]["environments"]  # as evaluations written before the field
+    assert f"not recorded (1 run); {here} ({len(runs) - 1} runs)." in report.render(context)

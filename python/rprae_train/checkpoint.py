@@ -3,7 +3,7 @@
 A checkpoint is a dict of tensors and plain values (``torch.load(weights_only=True)``):
 its format, the metadata (`Meta`: model kind, preset, fold, seed, configs, the
 embeddings record, the iteration reached, the data's scenes and initial
-posture), the vocabulary, the weights (the 41 token vectors among them), and,
+posture, what each stretch of the training ran on), the vocabulary, the weights (the 41 token vectors among them), and,
 for resuming, the optimizers and the batch sampler's state.
 """
 
@@ -42,6 +42,8 @@ class Meta:
     # "left,right" -> mean initial image (rprae_rt.nao.scenes); None before checkpoints stored them
     scenes: dict[str, list[float]] | None = None
     initial_posture: list[float] | None = None  # (10,) mean initial joints
+    # each stretch of the training: {"from_iteration", **rprae_train.environment.current()}; None before recorded
+    environments: list[dict[str, Any]] | None = None
 
     # Must match to resume. Not the preset's name: the recipe is the configuration, so a run resumes under
     # another preset that gives it the same one (as rprae_train.runs.same_recipe accepts its evaluation).

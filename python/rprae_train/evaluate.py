@@ -294,6 +294,8 @@ def checkpoint_report(
     )
     if prior is not None:
         out["neighbour_prior"] = asdict(prior)
+    if meta.environments is not None:
+        out["environments"] = meta.environments
     return out
 
 

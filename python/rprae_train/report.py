@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import platform
 import time
+from collections import Counter
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,7 +20,7 @@ import numpy as np
 
 from rprae_rt.nao import VERBS
 from rprae_rt.separation import COLLAPSE_MARGIN, COLLAPSE_RATIO, describe_collapse
-from rprae_train import config, paper, protocol, targets
+from rprae_train import config, environment, paper, protocol, targets
 from rprae_train.plan import Backend, RunSpec, Settings, other_schedule
 from rprae_train.results import N_UNSEEN, SPLIT_NAMES, Pick, RunResult, WordScores, at
 
@@ -223,10 +224,20 @@ def _header(ctx: Context) -> str:
             "min (a resumed reproduction counts only its own part).",
             "- Embeddings:",
             _embeddings_lines(ctx),
+            _environments_line(ctx),
             _collapsed_line(ctx),
             f"- Every cell is the mean ± sample standard deviation over the runs of its model: {_over(ctx)}.",
         ]
     )
+
+
+def _environments_line(ctx: Context) -> str:
+    """How many runs trained under each environment: a recipe and seed give the same run only under the same one."""
+    counts = Counter(
+        environment.describe(ctx.results[r.name].get("environments", [])) for r in ctx.runs if r.name in ctx.results
+    )
+    listed = "; ".join(f"{env} ({n} run{'s' if n > 1 else ''})" for env, n in sorted(counts.items()))
+    return f"- Trained under (a recipe and seed give the same run only under the same torch and CPU kernels): {listed}."
 
 
 def _where(ctx: Context) -> str:

@@ -28,7 +28,7 @@ from rprae_rt import _arrays, nao
 from rprae_rt._files import write_text
 from rprae_rt.nao import Recording
 from rprae_rt.separation import collapse_message
-from rprae_train import checkpoint, losses
+from rprae_train import checkpoint, environment, losses
 from rprae_train.config import REFIT_SETTINGS, ModelConfig, Preset, TrainConfig
 from rprae_train.embeddings import Embeddings
 from rprae_train.folds import Actions, Fold
@@ -137,6 +137,7 @@ class Trainer:
         )
         self.opt_dec: torch.optim.Optimizer | None = None  # the decoder refit's, made on its first iteration
         self.iteration = 0
+        self.environments = environment.extended([], 0, environment.current())
 
     def sample(self) -> np.ndarray:
         return self.rng.integers(0, len(self.data), size=self.cfg.batch)
@@ -236,6 +237,7 @@ class Trainer:
             finished=self.iteration >= self.cfg.total_iterations,
             scenes=self.scenes,
             initial_posture=self.initial_posture,
+            environments=self.environments,
         )
 
     def state(self) -> dict[str, Any]:
@@ -297,6 +299,7 @@ class Trainer:
             self.opt_dec.load_state_dict(state["optimizers"]["decoder"])
         self.rng.bit_generator.state = state["sampler"]
         self.iteration = int(state["iteration"])
+        self.environments = environment.extended(state.get("environments") or [], self.iteration, environment.current())
 
 
 def _plain(state: Mapping[str, Any]) -> dict[str, Any]:
