@@ -3,8 +3,9 @@
 A checkpoint is a dict of tensors and plain values (``torch.load(weights_only=True)``):
 its format, the metadata (`Meta`: model kind, preset, fold, seed, configs, the
 embeddings record, the iteration reached, the data's scenes and initial
-posture, what each stretch of the training ran on), the vocabulary, the weights (the 41 token vectors among them), and,
-for resuming, the optimizers and the batch sampler's state.
+posture, what each stretch of the training ran on), the vocabulary, the
+weights (the 41 token vectors among them), and, for resuming, the optimizers
+and the batch sampler's state.
 """
 
 from __future__ import annotations
