@@ -58,3 +58,9 @@ def test_a_spec_is_parsed_and_a_bad_item_named():
         neighbour_prior.parse("verb=2/0.1", "x")
     with pytest.raises(ManifestError, match="temperature must be a finite number > 0, got 0.0"):
         neighbour_prior.parse("verb=0.5/0", "x")
+
+
+def test_a_prior_written_as_a_spec_parses_back_exactly():
+    p = neighbour_prior.parse("verb=0.123456789/0.05,adverb=1/0.3", "by hand")
+    assert neighbour_prior.spec(p) == "verb=0.123456789/0.05,adverb=1.0/0.3"
+    assert neighbour_prior.parse(neighbour_prior.spec(p), "by hand") == p

@@ -127,10 +127,11 @@ def _kill_the_worker_once_trained(driver: subprocess.Popen[str], out: Path) -> P
 def test_a_worker_without_the_drivers_filesystem_trains_in_its_scratch_and_sends_the_run_back(
     reproduction, nao_data, tmp_path
 ):
-    from rprae_rt import nao
+    from rprae_rt import nao, neighbour_prior
 
     spec = plan.RunSpec("prae", "alternate", "glove-6b-50d", 4)
-    settings = plan.Settings(nao_data, tmp_path / "out", "tiny")
+    prior = neighbour_prior.parse("verb=0.75/0.05", "by hand")
+    settings = plan.Settings(nao_data, tmp_path / "out", "tiny", neighbour_prior=prior)
     driver = cluster.Driver.of(settings.out)  # its token file is never written: as on another machine
     result, files = cluster.execute_anywhere(spec, settings, driver, nao.load(nao_data), scratch=tmp_path / "node")
     assert files is not None and set(files) == set(cluster.RUN_FILES)
@@ -138,6 +139,7 @@ def test_a_worker_without_the_drivers_filesystem_trains_in_its_scratch_and_sends
     assert not settings.out.exists()
     cluster.land(files, settings.folder(spec))
     assert evaluation(settings.out, spec.name) == evaluation(reproduction, spec.name)
+    assert (settings.folder(spec) / plan.EVALUATION_PRIOR).is_file()  # the evaluation through the prior came too
     returned = json.loads(json.dumps(result))  # as the driver's json sees it: tuples are lists
     assert {k: v for k, v in returned.items() if k != "train_seconds"} == evaluation(reproduction, spec.name)
 

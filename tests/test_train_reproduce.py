@@ -27,6 +27,7 @@ SECTIONS = (
     "## Which pre-trained embeddings",
     "## Per run",
     "## Per held-out word",
+    "## Through the neighbour prior",
     "## Figures",
     "## Runs",
 )
@@ -158,7 +159,9 @@ def test_the_report_names_runs_trained_on_different_tables_of_the_same_embedding
     assert f"  - `ffffffffffffffff…`: {other}" in text
 
 
-def test_the_report_names_the_runs_whose_retrofit_layer_collapsed(reproduction, tmp_path):
+def tiny_report_context(reproduction, tmp_path):
+    """The tiny reproduction's fold-4 runs, their evaluations (mutable: the report reads them when rendered)
+    and a report context over them."""
     from rprae_train import report, results
     from rprae_train.plan import Settings, plan
 
@@ -167,13 +170,20 @@ def test_the_report_names_the_runs_whose_retrofit_layer_collapsed(reproduction, 
         r.name: results.check(json.loads((reproduction / "runs" / r.name / "evaluation.json").read_text()), r.name)
         for r in runs
     }
+    distances = {"same pattern": 1.0, "other speed": 2.0, "other": 3.0}
+    context = report.Context(Settings(tmp_path, tmp_path, "tiny"), runs, done, {}, 2, 60.0, distances)
+    return runs, done, context
+
+
+def test_the_report_names_the_runs_whose_retrofit_layer_collapsed(reproduction, tmp_path):
+    from rprae_train import report
+
+    runs, done, context = tiny_report_context(reproduction, tmp_path)
     assert all(done[r.name]["collapsed"] == {} for r in runs if r.model == "prae")  # it has no retrofit layer
     rprae = [r.name for r in runs if r.model == "rprae"]
     for name in rprae:  # the tiny runs are barely trained: their groups lie on one point
         assert {"adjective", "adverb"} <= set(done[name]["collapsed"])
-        done[name] = json.loads(json.dumps(done[name])) | {"collapsed": {}}
-    distances = {"same pattern": 1.0, "other speed": 2.0, "other": 3.0}
-    context = report.Context(Settings(tmp_path, tmp_path, "tiny"), runs, done, {}, 2, 60.0, distances)
+        done[name]["collapsed"] = {}
     assert f"of the {len(rprae)} rPRAE runs measured: none." in report.render(context)
     done[rprae[0]]["collapsed"] = {"adjective": [0.98, 0.97]}
     assert f"**{rprae[0]}** (adjectives 0.98 within, 0.97 between)" in report.render(context)
@@ -202,6 +212,34 @@ def test_an_evaluation_without_a_field_the_report_reads_is_refused():
         results.check(
             {k: {} for k in results.RunResult.__annotations__} | {"summary": {"train": {"dtw": {0: 1.0}}}}, "r"
         )
+
+
+def test_a_neighbour_prior_evaluates_every_run_again_through_it_once(reproduction, nao_data, tmp_path):
+    out = tmp_path / "out"
+    shutil.copytree(reproduction, out)
+    logs = {p: p.read_text() for p in out.glob("runs/*/log.jsonl")}
+    args = tiny_reproduction(nao_data, out, 1, "--neighbour-prior", "verb=0.75/0.05")
+    assert "Not measured: `rprae reproduce --neighbour-prior" in (out / "report.md").read_text()
+    assert cli.main(args) == 0
+    assert {p: p.read_text() for p in out.glob("runs/*/log.jsonl")} == logs  # nothing trained again
+    drawn = {p.parent.name: json.loads(p.read_text()) for p in out.glob("runs/*/evaluation-neighbour-prior.json")}
+    assert len(drawn) == 3 and set(drawn) == {p.parent.name for p in out.glob("runs/*/evaluation.json")}
+    for name, d in drawn.items():
+        plain = json.loads((out / "runs" / name / "evaluation.json").read_text())
+        assert d["neighbour_prior"]["parts"] == {"verb": {"share": 0.75, "temperature": 0.05}}
+        assert "neighbour_prior" not in plain
+        test, plain_test = d["by_parts_of_speech"]["test"], plain["by_parts_of_speech"]["test"]
+        assert test["adj"] == plain_test["adj"] and test["adv"] == plain_test["adv"]  # only verbs are drawn
+    report = (out / "report.md").read_text()
+    section = report.split("## Through the neighbour prior", 1)[1].split("\n## ", 1)[0]
+    assert "The prior verb=0.75/0.05" in section and "(3 of 3;" in section and "| rPRAE, glove-6b-50d | 1 |" in section
+    assert "--neighbour-prior verb=0.75/0.05" in report  # the command that writes this report
+
+    written = {p: p.stat().st_mtime_ns for p in out.glob("runs/*/evaluation-neighbour-prior.json")}
+    assert cli.main(args) == 0
+    assert {p: p.stat().st_mtime_ns for p in written} == written  # read, not evaluated again
+    assert cli.main(tiny_reproduction(nao_data, out, 1, "--neighbour-prior", "verb=0.5/0.05")) == 0
+    assert all(json.loads(p.read_text())["neighbour_prior"]["parts"]["verb"]["share"] == 0.5 for p in written)
 
 
 def test_an_interrupted_reproduction_resumes_without_retraining(reproduction, nao_data):
@@ -397,17 +435,10 @@ def test_bad_arguments_are_named(nao_data, tmp_path, capsys):
 
 
 def test_the_report_lists_what_the_runs_trained_under(reproduction, tmp_path):
-    from rprae_train import environment, report, results
-    from rprae_train.plan import Settings, plan
+    from rprae_train import environment, report
 
-    runs = plan(["glove-6b-50d"], [4], "glove-6b-50d")
-    done = {
-        r.name: results.check(json.loads((reproduction / "runs" / r.name / "evaluation.json").read_text()), r.name)
-        for r in runs
-    }
+    runs, done, context = tiny_report_context(reproduction, tmp_path)
     here = environment.describe(environment.extended([], 0, environment.current()))
-    distances = {"same pattern": 1.0, "other speed": 2.0, "other": 3.0}
-    context = report.Context(Settings(tmp_path, tmp_path, "tiny"), runs, done, {}, 2, 60.0, distances)
     assert f"{here} ({len(runs)} runs)." in report.render(context)
     del done[runs[0].name]["environments"]  # as evaluations written before the field
     assert f"not recorded (1 run); {here} ({len(runs) - 1} runs)." in report.render(context)

@@ -66,3 +66,8 @@ def parse(spec: str, chosen_on: str) -> NeighbourPrior:
                 f"neighbour prior item {item!r} must be part=share/temperature, e.g. verb=0.75/0.02"
             ) from None
     return NeighbourPrior.from_dict({"parts": parts, "chosen_on": chosen_on})
+
+
+def spec(prior: NeighbourPrior) -> str:
+    """`parse`'s inverse (exact): "adverb=0.5/0.05,verb=0.75/0.05"."""
+    return ",".join(f"{part}={d.share}/{d.temperature}" for part, d in prior.parts.items())

@@ -366,6 +366,7 @@ def register_reproduce(sub: Any) -> None:
         help="comma-separated seeds: every run of the plan for each (default 0); cells are over folds and seeds",
     )
     p.add_argument("--report", default="report.md", help="the report's file name in --out (default report.md)")
+    _add_neighbour_prior(p, "also evaluate every run with its held-out words drawn by this neighbour prior")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
     p.set_defaults(run=_needs_training_tools(reproduce_command))
@@ -401,7 +402,8 @@ def reproduce_command(args: argparse.Namespace) -> int:
     runs = plan.plan(embeddings, folds, ablation, seeds, config.PRESETS[args.preset].train.schedule)
     jobs = args.jobs or min(os.cpu_count() or 1, len(runs))
     train.device(args.device)  # refused here, not in every worker
-    settings = plan.Settings(find_root(args.data), Path(args.out), args.preset, args.report, args.device)
+    prior = None if args.neighbour_prior in (None, "none") else args.neighbour_prior
+    settings = plan.Settings(find_root(args.data), Path(args.out), args.preset, args.report, args.device, prior)
     print(f"report: {reproduce.reproduce(settings, runs, jobs, progress=not args.quiet, backend=backend)}")
     return 0
 

@@ -29,14 +29,14 @@ from pathlib import Path
 
 from rprae_rt._files import write_bytes, write_text
 from rprae_rt.nao import Recording
-from rprae_train.plan import EVALUATION, LOG, RunSpec, Settings, reached
+from rprae_train.plan import EVALUATION, EVALUATION_PRIOR, LOG, RunSpec, Settings, reached
 from rprae_train.results import RunResult
 from rprae_train.runs import evaluated, execute
 
 RETRIES = 3  # a task whose worker dies is run again this many times
 # What a worker without the driver's filesystem sends back, in the order they are written: the evaluation,
 # which marks a run done, last.
-RUN_FILES = ("checkpoint.pt", LOG, EVALUATION)
+RUN_FILES = ("checkpoint.pt", LOG, EVALUATION_PRIOR, EVALUATION)
 
 
 @dataclass(frozen=True)

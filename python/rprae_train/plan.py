@@ -3,8 +3,9 @@
 A run is one training of one model (rPRAE with the preset's schedule, PRAE, or
 rPRAE with the other schedule: the ablation) with one embeddings on one fold for one seed. Its
 folder ``OUT/runs/<name>/`` holds what `rprae train` writes (checkpoint.pt,
-log.jsonl) and evaluation.json once evaluated. Imported by reproduce, report
-and figures; imports none of them.
+log.jsonl), evaluation.json once evaluated and, with a neighbour prior,
+evaluation-neighbour-prior.json. Imported by reproduce, report and figures;
+imports none of them.
 """
 
 from __future__ import annotations
@@ -15,11 +16,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from rprae_rt.manifest import NeighbourPrior
 from rprae_train.config import Model, Schedule
 
 EMBEDDINGS = ("glove-6b-50d", "minilm-l6-v2-pca50")
 FOLDS = (1, 2, 3, 4, 5)
 CHECKPOINT, LOG, EVALUATION = "checkpoint.pt", "log.jsonl", "evaluation.json"
+EVALUATION_PRIOR = "evaluation-neighbour-prior.json"  # the run evaluated through Settings.neighbour_prior
 
 
 @dataclass(frozen=True)
@@ -48,6 +51,7 @@ class Settings:
     preset: str = "cpu"
     report: str = "report.md"  # the report's file name in `out`
     device: str = "cpu"  # where the runs train (rprae_train.train.device)
+    neighbour_prior: NeighbourPrior | None = None  # each run also evaluated through it (rprae_rt.neighbour_prior)
 
     def folder(self, spec: RunSpec) -> Path:
         return self.out / "runs" / spec.name

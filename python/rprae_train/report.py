@@ -12,12 +12,13 @@ import platform
 import time
 from collections import Counter
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from rprae_rt import neighbour_prior
 from rprae_rt.nao import VERBS
 from rprae_rt.separation import COLLAPSE_MARGIN, COLLAPSE_RATIO, describe_collapse
 from rprae_train import config, environment, paper, protocol, targets
@@ -42,6 +43,7 @@ class Context:
     seconds: float  # wall time of the invocation that wrote the report
     distances: dict[str, float]  # metrics.recording_distances of the data
     backend: Backend = Backend()  # where the runs trained
+    drawn: dict[str, RunResult] = field(default_factory=dict)  # runs evaluated through settings.neighbour_prior
 
 
 def render(ctx: Context) -> str:
@@ -72,6 +74,7 @@ def render(ctx: Context) -> str:
         _per_run(ctx),
         _per_word(ctx),
         _grounding(ctx),
+        _through_prior(ctx),
         _figures(ctx),
         _runs(ctx),
     ]
@@ -279,10 +282,11 @@ def _command(ctx: Context) -> str:
     seeds = ",".join(str(k) for k in sorted({r.seed for r in ctx.runs}))
     report = "" if s.report == "report.md" else f" --report {s.report}"
     device = "" if s.device == "cpu" else f" --device {s.device}"
+    prior = "" if s.neighbour_prior is None else f" --neighbour-prior {neighbour_prior.spec(s.neighbour_prior)}"
     return (
         f"rprae reproduce --data {s.data} --out {s.out} --preset {s.preset} --folds {folds} "
         f"--embeddings {embeddings} --ablation {ablation} --seeds {seeds} --jobs {ctx.jobs}{device}{report}"
-        f"{ctx.backend.arguments()}"
+        f"{prior}{ctx.backend.arguments()}"
     )
 
 
@@ -578,6 +582,42 @@ def _grounding(ctx: Context) -> str:
         "vector lands among its synonyms' vectors. "
         f"Right group: {right[0]} of {len(rows)} pre-trained, {right[1]} of {len(rows)} retrofitted.\n\n"
         + _table(["word", "group", "embeddings", "fold", "seed", "nearest pre-trained", "nearest retrofitted"], rows)
+    )
+
+
+_PRIOR_COLUMNS: tuple[tuple[str, Pick], ...] = (
+    *((f"Table VI {c}", at("by_parts_of_speech", "test", c)) for c in ("verb", "adj", "adv", "verb+adj+adv")),
+    *((f"proxy {n} unseen", at("summary", "test", "proxy", n)) for n in ("1", "2", "3")),
+)
+
+
+def _through_prior(ctx: Context) -> str:
+    """Test actions as trained and with the held-out words drawn by the neighbour prior, per model, over the runs
+    evaluated both ways."""
+    title = "## Through the neighbour prior\n\n"
+    prior = ctx.settings.neighbour_prior
+    if prior is None:
+        return title + (
+            "Not measured: `rprae reproduce --neighbour-prior BUNDLE` evaluates every run again with its held-out "
+            "words drawn toward the trained words near them, as rprae_rt acts with a bundle that has a prior "
+            "(rprae_rt.neighbour_prior)."
+        )
+    rows = []
+    for label, e in _groups(ctx):
+        both = [r.name for r in ctx.runs if (r.label, r.embeddings) == (label, e) and r.name in ctx.drawn]
+        if both:
+            cells = [
+                f"{100 * _stats([pick(ctx.results[n]) for n in both])[0]:.1f} → "
+                f"{100 * _stats([pick(ctx.drawn[n]) for n in both])[0]:.1f}"
+                for _, pick in _PRIOR_COLUMNS
+            ]
+            rows.append([_name(label, e), str(len(both)), *cells])
+    measured = sum(r.name in ctx.drawn for r in ctx.runs)
+    return title + (
+        f"The prior {neighbour_prior.spec(prior)} (part=share/temperature; {prior.chosen_on}). "
+        "Test actions (%), as trained → through the prior, means over the runs evaluated both ways "
+        f"({measured} of {len(ctx.runs)}; a run is evaluated from its checkpoint, which a folder of evaluations "
+        "alone lacks):\n\n" + _table(["model", "runs", *(c for c, _ in _PRIOR_COLUMNS)], rows)
     )
 
 

@@ -9,25 +9,31 @@ another recipe (model or training config) is refused, not mixed in.
 from __future__ import annotations
 
 import json
-from typing import Any
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any, cast
 
 from rprae_rt._files import write_text
+from rprae_rt.manifest import NeighbourPrior
 from rprae_rt.nao import Recording
 from rprae_train import results
-from rprae_train.plan import EVALUATION, LOG, RunSpec, Settings, train_seconds
+from rprae_train.plan import CHECKPOINT, EVALUATION, EVALUATION_PRIOR, LOG, RunSpec, Settings, train_seconds
 from rprae_train.results import RunResult
 
 
 def execute(spec: RunSpec, settings: Settings, sequences: list[Recording] | None = None) -> RunResult:
-    """Train (or resume) one run and evaluate it; returns its evaluation, also written to evaluation.json.
-    `sequences`: the recordings of settings.data, when the caller has them."""
+    """Train (or resume) one run and evaluate it; returns its evaluation, also written to evaluation.json (and,
+    with settings.neighbour_prior, the one through it first: `through_prior`). `sequences`: the recordings of
+    settings.data, when the caller has them."""
     from rprae_rt import nao
     from rprae_train import config, embeddings, evaluate, train
 
     folder = settings.folder(spec)
     done = folder / EVALUATION
     if done.is_file():
-        return same_recipe(results.read(done), spec, settings, str(done))
+        result = same_recipe(results.read(done), spec, settings, str(done))
+        through_prior(spec, settings, result, sequences)
+        return result
     if sequences is None:
         sequences = nao.load(settings.data)
     emb = embeddings.load(spec.embeddings)
@@ -39,14 +45,56 @@ def execute(spec: RunSpec, settings: Settings, sequences: list[Recording] | None
         resume=True,
         progress=False,
     )
-    result: RunResult = {
+    result = {
         **evaluate.checkpoint_report(ckpt, sequences),
         "name": spec.name,
         "label": spec.label,
         "train_seconds": train_seconds(folder / LOG),
     }
+    through_prior(spec, settings, result, sequences)
     write_text(done, json.dumps(result, indent=1))
     return result
+
+
+def through_prior(
+    spec: RunSpec, settings: Settings, result: RunResult, sequences: list[Recording] | None = None
+) -> RunResult | None:
+    """The run (evaluated as `result`) evaluated again with its held-out words drawn by settings.neighbour_prior:
+    evaluation-neighbour-prior.json when it holds this prior's draws, else written from the checkpoint. None
+    without a prior, or when neither is there (a folder that keeps only the evaluation files)."""
+    from rprae_rt import nao
+    from rprae_train import evaluate
+
+    prior = settings.neighbour_prior
+    if prior is None:
+        return None
+    folder = settings.folder(spec)
+    path = folder / EVALUATION_PRIOR
+    run = {k: result[k] for k in ("name", "label", "train_seconds")}  # `rprae evaluate --json` writes no such keys
+    if _drawn_by(path, prior):
+        return results.check(run | json.loads(path.read_text()), str(path))
+    if not (folder / CHECKPOINT).is_file():
+        return None
+    if sequences is None:
+        sequences = nao.load(settings.data)
+    drawn = cast(RunResult, evaluate.checkpoint_report(folder / CHECKPOINT, sequences, prior) | run)
+    write_text(path, json.dumps(drawn, indent=1))
+    return drawn
+
+
+def needs_prior(spec: RunSpec, settings: Settings) -> bool:
+    """Whether `through_prior` would evaluate the run from its checkpoint (work for a worker, not the driver)."""
+    folder, prior = settings.folder(spec), settings.neighbour_prior
+    return prior is not None and (folder / CHECKPOINT).is_file() and not _drawn_by(folder / EVALUATION_PRIOR, prior)
+
+
+def _drawn_by(path: Path, prior: NeighbourPrior) -> bool:
+    """Whether the evaluation at `path` exists and drew its held-out words by `prior` (whatever it was chosen on)."""
+    try:
+        found = json.loads(path.read_text()).get("neighbour_prior") or {}
+    except (OSError, json.JSONDecodeError, AttributeError):
+        return False
+    return bool(found.get("parts") == asdict(prior)["parts"])
 
 
 def evaluated(
@@ -54,8 +102,12 @@ def evaluated(
 ) -> dict[str, RunResult]:
     """The runs of `specs` whose evaluation exists, read (and their recipe checked) by `execute`: a reproduction
     reads them itself rather than hand them to a worker, which would queue them behind the ones that train
-    (or, on another machine, train them again)."""
-    return {s.name: execute(s, settings, sequences) for s in specs if (settings.folder(s) / EVALUATION).is_file()}
+    (or, on another machine, train them again). A run still to be evaluated through the prior is left to a worker."""
+    return {
+        s.name: execute(s, settings, sequences)
+        for s in specs
+        if (settings.folder(s) / EVALUATION).is_file() and not needs_prior(s, settings)
+    }
 
 
 def same_recipe(result: RunResult, spec: RunSpec, settings: Settings, source: str) -> RunResult:

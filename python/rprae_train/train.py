@@ -137,7 +137,8 @@ class Trainer:
         )
         self.opt_dec: torch.optim.Optimizer | None = None  # the decoder refit's, made on its first iteration
         self.iteration = 0
-        self.environments = environment.extended([], 0, environment.current())
+        self.environment = environment.current()
+        self.environments = environment.extended([], 0, self.environment)
 
     def sample(self) -> np.ndarray:
         return self.rng.integers(0, len(self.data), size=self.cfg.batch)
@@ -299,7 +300,7 @@ class Trainer:
             self.opt_dec.load_state_dict(state["optimizers"]["decoder"])
         self.rng.bit_generator.state = state["sampler"]
         self.iteration = int(state["iteration"])
-        self.environments = environment.extended(state.get("environments") or [], self.iteration, environment.current())
+        self.environments = environment.extended(state.get("environments") or [], self.iteration, self.environment)
 
 
 def _plain(state: Mapping[str, Any]) -> dict[str, Any]:
