@@ -15,6 +15,7 @@ from rprae_rt import dtw
 from conftest import reference_dtw
 
 rng = np.random.default_rng(0)
+SIGINT_AT_START = signal.getsignal(signal.SIGINT)  # ignored where a shell started the tests as a background job
 
 
 def walk(n: int, d: int = 3) -> np.ndarray:
@@ -248,15 +249,19 @@ def test_costs_that_overflow_name_the_pair(dtype, big):
 
 def test_ctrl_c_interrupts_a_long_batched_call():
     # As a terminal sends it: to the process, not to one thread (signal.raise_signal targets the calling thread).
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler, "an earlier test left a SIGINT handler"
+    assert signal.getsignal(signal.SIGINT) is SIGINT_AT_START, "an earlier test left a SIGINT handler"
     assert signal.SIGINT not in signal.pthread_sigmask(signal.SIG_BLOCK, []), "an earlier test left SIGINT blocked"
     xs = [walk(2000, 10) for _ in range(64)]  # 8e9 cells: over ten seconds on two cores
     timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+    signal.signal(signal.SIGINT, signal.default_int_handler)  # as Python sets it when SIGINT is not ignored
     start = time.perf_counter()
     timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        dtw.matrix(xs)
-        pytest.fail(f"no KeyboardInterrupt: the matrix finished after {time.perf_counter() - start:.1f} s")
-    timer.join()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            dtw.matrix(xs)
+            pytest.fail(f"no KeyboardInterrupt: the matrix finished after {time.perf_counter() - start:.1f} s")
+    finally:
+        timer.join()
+        signal.signal(signal.SIGINT, SIGINT_AT_START)
     assert time.perf_counter() - start < 1.3, "the interrupt waited for the whole matrix"  # 0.35-0.45 s measured
     assert dtw.matrix(xs[:2]).shape == (2, 2), "a call after the interrupt works"
