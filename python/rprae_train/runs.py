@@ -71,8 +71,8 @@ def through_prior(
     folder = settings.folder(spec)
     path = folder / EVALUATION_PRIOR
     run = {k: result[k] for k in ("name", "label", "train_seconds")}  # `rprae evaluate --json` writes no such keys
-    if _drawn_by(path, prior):
-        return results.check(run | json.loads(path.read_text()), str(path))
+    if (found := _drawn_by(path, prior)) is not None:
+        return results.check(run | found, str(path))
     if not (folder / CHECKPOINT).is_file():
         return None
     if sequences is None:
@@ -85,16 +85,20 @@ def through_prior(
 def needs_prior(spec: RunSpec, settings: Settings) -> bool:
     """Whether `through_prior` would evaluate the run from its checkpoint (work for a worker, not the driver)."""
     folder, prior = settings.folder(spec), settings.neighbour_prior
-    return prior is not None and (folder / CHECKPOINT).is_file() and not _drawn_by(folder / EVALUATION_PRIOR, prior)
+    return prior is not None and (folder / CHECKPOINT).is_file() and _drawn_by(folder / EVALUATION_PRIOR, prior) is None
 
 
-def _drawn_by(path: Path, prior: NeighbourPrior) -> bool:
-    """Whether the evaluation at `path` exists and drew its held-out words by `prior` (whatever it was chosen on)."""
+def _drawn_by(path: Path, prior: NeighbourPrior) -> dict[str, Any] | None:
+    """The evaluation at `path`, parsed, when it drew its held-out words by `prior` (whatever it was chosen on);
+    None when it is absent, unreadable or drawn otherwise."""
     try:
-        found = json.loads(path.read_text()).get("neighbour_prior") or {}
-    except (OSError, json.JSONDecodeError, AttributeError):
-        return False
-    return bool(found.get("parts") == asdict(prior)["parts"])
+        found: Any = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError):
+        return None
+    drawn = found.get("neighbour_prior") if isinstance(found, dict) else None
+    if not isinstance(drawn, dict) or drawn.get("parts") != asdict(prior)["parts"]:
+        return None
+    return cast(dict[str, Any], found)
 
 
 def evaluated(
