@@ -274,6 +274,11 @@ def _neighbour_prior(value: str) -> Any:
         raise argparse.ArgumentTypeError(str(e)) from None
 
 
+def _drawn_prior(args: argparse.Namespace) -> Any:
+    """The prior to draw held-out words through: None when --neighbour-prior is absent or 'none'."""
+    return None if args.neighbour_prior in (None, "none") else args.neighbour_prior
+
+
 def evaluate_command(args: argparse.Namespace) -> int:
     import json
 
@@ -281,8 +286,7 @@ def evaluate_command(args: argparse.Namespace) -> int:
     from rprae_train import evaluate
     from rprae_train.results import N_UNSEEN
 
-    prior = None if args.neighbour_prior in (None, "none") else args.neighbour_prior
-    result = evaluate.checkpoint_report(args.checkpoint, nao.load(args.data), prior)
+    result = evaluate.checkpoint_report(args.checkpoint, nao.load(args.data), _drawn_prior(args))
     meta = result["run"]
     print(
         f"{meta['model']} fold {meta['fold']} ({meta['preset']}, {meta['embeddings']['name']}, "
@@ -402,8 +406,9 @@ def reproduce_command(args: argparse.Namespace) -> int:
     runs = plan.plan(embeddings, folds, ablation, seeds, config.PRESETS[args.preset].train.schedule)
     jobs = args.jobs or min(os.cpu_count() or 1, len(runs))
     train.device(args.device)  # refused here, not in every worker
-    prior = None if args.neighbour_prior in (None, "none") else args.neighbour_prior
-    settings = plan.Settings(find_root(args.data), Path(args.out), args.preset, args.report, args.device, prior)
+    settings = plan.Settings(
+        find_root(args.data), Path(args.out), args.preset, args.report, args.device, _drawn_prior(args)
+    )
     print(f"report: {reproduce.reproduce(settings, runs, jobs, progress=not args.quiet, backend=backend)}")
     return 0
 
