@@ -103,6 +103,7 @@ def test_threads_give_the_serial_results(model):
             r"scene must be \(left color.* got the str 'red,yellow'",
         ),
         ("push red fast", np.zeros(9), ValueError, r"10 image features finite in float32, got shape \(9,\)"),
+        ("push red fast", 99, ValueError, r"scene \(\(left color, right color\) or 10 image features\) must be 1-D"),
         (
             "push red fast",
             np.full(10, np.nan),

@@ -128,7 +128,8 @@ class Model:
                 known = ", ".join(f"({a}, {b})" for a, b in self._scenes)
                 raise ValueError(f"unknown scene {scene}; the bundle's scenes are {known}")
             return self._scenes[scene]
-        v = _arrays.float32(_arrays.vector(scene, "scene"))  # checked after the cast: 1e300 is inf in float32
+        named = f"scene ((left color, right color) or {N_JOINTS} image features)"
+        v = _arrays.float32(_arrays.vector(scene, named))  # checked after the cast: 1e300 is inf in float32
         if v.shape != (N_JOINTS,) or not np.isfinite(v).all():
             raise ValueError(
                 f"scene must be (left color, right color) or {N_JOINTS} image features finite "
