@@ -123,6 +123,7 @@ def test_threads_give_the_serial_results(model):
             "gives 2 words for the adverb .'fast' and 'quickly'.; it needs one",
         ),
         ("push pull red fast", ("green", "red"), ValueError, "gives 2 words for the verb .'push' and 'pull'."),
+        ("push red fast " * 100, ("green", "red"), ValueError, "a command is at most 1000 characters, got 1400"),
         ("push red yellow fast", ("yellow", "red"), ValueError, "gives 2 words for the adjective"),
     ],
 )

@@ -80,6 +80,24 @@ def test_a_missing_or_doubled_part_of_speech_is_refused_saying_how_each_word_rea
         reading.assign([], PARTS, "the the the")
 
 
+def test_an_error_lists_the_reading_of_a_few_words_then_counts_the_rest():
+    said = [g("push", "push", "verb")] * 20
+    with pytest.raises(ValueError, match="gives 20 words for the verb") as e:
+        reading.assign(said, PARTS, "push " * 20)
+    assert str(e.value).count("-> verb push") == reading.MAX_LISTED
+    assert f"'push' and {20 - reading.MAX_LISTED + 1} more); it needs one" in str(e.value)
+    assert str(e.value).endswith(f"; and {20 - reading.MAX_LISTED} more words")
+
+
+def test_a_command_longer_than_a_sentence_is_refused_by_its_length_not_quoted_whole():
+    reading.bounded("p" * reading.MAX_CHARACTERS)
+    with pytest.raises(
+        ValueError, match=f"at most {reading.MAX_CHARACTERS} characters, got 100000 .starting 'aaaa"
+    ) as e:
+        reading.bounded("a" * 100_000)
+    assert len(str(e.value)) < 200
+
+
 def test_a_thesaurus_file_is_read_by_group_and_a_bad_one_is_named(tmp_path):
     groups = ("push", "red")
     (tmp_path / "t.json").write_text('{"source": "x", "groups": {"push": {"nudge": "why"}, "red": ["crimson"]}}')

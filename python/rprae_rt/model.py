@@ -137,10 +137,13 @@ class Model:
             )
         return v
 
-    def _read(self, text: Any) -> tuple[list[str], list[str]]:
-        """`text` -> (its words that carry meaning, in order; the ones ignored)."""
+    def _read(self, text: Any, command: bool = False) -> tuple[list[str], list[str]]:
+        """`text` -> (its words that carry meaning, in order; the ones ignored). A `command` is bounded in
+        length (reading.MAX_CHARACTERS); a text to ground (a word list) is not."""
         if not isinstance(text, str):
             raise TypeError(f"text must be a str, got {type(text).__name__}")
+        if command:
+            reading.bounded(text)
         kept, ignored = reading.content(reading.words(text), self._ignorable, text)
         unknown = list(dict.fromkeys(w for w in kept if w not in self._index))
         if unknown and self.manifest.word_encoder is None:
@@ -218,7 +221,7 @@ class Model:
         `strict`, a word grounded below the bundle's refusal threshold is refused rather than guessed."""
         scene = _colors(scene)
         image = self._image(scene)
-        words, ignored = self._read(text)
+        words, ignored = self._read(text, command=True)
         pretrained = np.concatenate([self._bos[None], self._embed(words)])
         embedded = self._retrofit(pretrained)  # row by row
         grounding = self._ground(words, embedded[1:])

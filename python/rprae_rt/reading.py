@@ -27,6 +27,8 @@ def _function_words() -> frozenset[str]:
 # Not ignored with the other function words: "do not push red fast" must not push.
 NEGATIONS = frozenset({"not", "no", "never", "nor", "neither", "none", "nothing", "cannot", "without"})
 FUNCTION_WORDS = _function_words() - NEGATIONS
+MAX_CHARACTERS = 1000  # a spoken command is a sentence; a longer text is refused before it is read
+MAX_LISTED = 8  # words whose reading an error lists
 
 
 @dataclass(frozen=True)
@@ -58,6 +60,12 @@ def words(text: str) -> list[str]:
     return _WORD.findall(unicodedata.normalize("NFKC", text).lower())
 
 
+def bounded(text: str) -> None:
+    """ValueError when `text` is longer than a command (MAX_CHARACTERS)."""
+    if len(text) > MAX_CHARACTERS:
+        raise ValueError(f"a command is at most {MAX_CHARACTERS} characters, got {len(text)} (starting {text[:40]!r})")
+
+
 def ignorable(object_nouns: Iterable[str]) -> frozenset[str]:
     """The words a command's reading ignores: the function words and a bundle's object nouns."""
     return FUNCTION_WORDS | frozenset(object_nouns)
@@ -76,13 +84,18 @@ def content(tokens: Iterable[str], ignore: frozenset[str], text: str) -> tuple[l
 
 
 def assign(grounding: Sequence[Grounding], parts_of_speech: Sequence[str], text: str) -> tuple[Grounding, ...]:
-    """The word of each part of speech, in `parts_of_speech` order; ValueError, saying how every word
-    was read, when a part of speech has no word or several."""
+    """The word of each part of speech, in `parts_of_speech` order; ValueError, saying how the words were
+    read (the first MAX_LISTED), when a part of speech has no word or several."""
     by_part = {p: [g for g in grounding if g.part_of_speech == p] for p in parts_of_speech}
-    read = "; ".join(g.why() for g in grounding) or "no word that carries meaning"
+    read = "; ".join(g.why() for g in grounding[:MAX_LISTED]) or "no word that carries meaning"
+    if len(grounding) > MAX_LISTED:
+        read += f"; and {len(grounding) - MAX_LISTED} more words"
     for part, found in by_part.items():
         if len(found) > 1:
-            said = ", ".join(repr(g.word) for g in found[:-1]) + f" and {found[-1].word!r}"
+            names = [repr(g.word) for g in found]
+            if len(names) > MAX_LISTED:
+                names = [*names[: MAX_LISTED - 1], f"{len(names) - MAX_LISTED + 1} more"]
+            said = ", ".join(names[:-1]) + f" and {names[-1]}"
             raise ValueError(f"{text!r} gives {len(found)} words for the {part} ({said}); it needs one. Read: {read}")
     missing = [p for p, found in by_part.items() if not found]
     if missing:
