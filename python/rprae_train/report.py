@@ -245,7 +245,7 @@ def _environments_line(ctx: Context) -> str:
 
 def _where(ctx: Context) -> str:
     if ctx.backend.name == "processes":
-        return f"{ctx.jobs} single-threaded processes at a time"
+        return f"{ctx.jobs} single-threaded process{'' if ctx.jobs == 1 else 'es'} at a time"
     if ctx.backend.address:
         return f"each a Ray task on the cluster (`{ctx.backend.arguments().strip()}`)"
     return f"each a Ray task on a Ray started with {ctx.jobs} CPUs"
@@ -602,7 +602,7 @@ def _through_prior(ctx: Context) -> str:
             "words drawn toward the trained words near them, as rprae_rt acts with a bundle that has a prior "
             "(rprae_rt.neighbour_prior)."
         )
-    rows = []
+    rows, judged = [], []
     for label, e in _groups(ctx):
         both = [r.name for r in ctx.runs if (r.label, r.embeddings) == (label, e) and r.name in ctx.drawn]
         if both:
@@ -612,13 +612,22 @@ def _through_prior(ctx: Context) -> str:
                 for _, pick in _PRIOR_COLUMNS
             ]
             rows.append([_name(label, e), str(len(both)), *cells])
+            if label == "rprae":
+                ways = (("as trained", ctx.results), ("through the prior", ctx.drawn))
+                judged += [_table6_over(e, how, both, results) for how, results in ways]
     measured = sum(r.name in ctx.drawn for r in ctx.runs)
+    targets_line = f"\n\nTable VI's target over the same runs:\n\n{chr(10).join(judged)}" if judged else ""
     return title + (
         f"The prior {neighbour_prior.spec(prior)} (part=share/temperature; {prior.chosen_on}). "
         "Test actions (%), as trained → through the prior, means over the runs evaluated both ways "
         f"({measured} of {len(ctx.runs)}; a run is evaluated from its checkpoint, which a folder of evaluations "
-        "alone lacks):\n\n" + _table(["model", "runs", *(c for c, _ in _PRIOR_COLUMNS)], rows)
+        "alone lacks):\n\n" + _table(["model", "runs", *(c for c, _ in _PRIOR_COLUMNS)], rows) + targets_line
     )
+
+
+def _table6_over(e: str, how: str, names: list[str], results: dict[str, RunResult]) -> str:
+    """targets.table6 over the runs `names` only, read from `results`."""
+    return targets.table6(f"{e}, {how}", lambda pick: _stats([pick(results[n]) for n in names])[0])
 
 
 def _targets(ctx: Context) -> str:

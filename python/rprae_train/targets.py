@@ -23,7 +23,7 @@ def section(mean: Mean, rprae: Sequence[str], prae: Collection[str], other_dista
             return mean(label, e, pick)
 
         lines += [_reenactment(e, ours), *(_seen(e, ours, split, words) for split, words in SPLIT_NAMES)]
-        lines += [_table4(e, ours), _table5(e, ours), _table6(e, ours), _experiment1(e, ours)]
+        lines += [_table4(e, ours), _table5(e, ours), table6(e, ours), _experiment1(e, ours)]
         if e in prae:
             lines.append(_above_prae(e, ours))
     return (
@@ -78,7 +78,8 @@ def _unseen_cells(
     ]
 
 
-def _table6(e: str, ours: Callable[[Pick], float]) -> str:
+def table6(e: str, ours: Callable[[Pick], float]) -> str:
+    """The Table VI target's line for `e`, with `ours(pick)` the mean of a result over its runs."""
     t = paper.tables()
     cells = [
         (f"{words} {c}", ours(at("by_parts_of_speech", split, c)), t.achievement[split]["rprae"][c], False)
