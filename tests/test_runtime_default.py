@@ -71,13 +71,22 @@ def test_a_weakly_grounded_word_is_refused_with_its_best_guesses_unless_not_stri
     assert rprae_rt.act("shove reddish swiftly", scene=("red", "green")).words[1] == "reddish"  # Table I: never weak
 
 
-def test_a_word_that_reads_as_a_part_of_speech_already_given_is_refused_naming_how_each_word_read():
+def test_words_whose_nearest_give_a_part_twice_take_the_parts_the_command_leaves_them():
+    # nudge and gently are both nearest a colour ('tawny'); the command's verb and adverb are missing
+    with pytest.raises(ValueError, match=r"'nudge red gently' is refused: .* read 'nudge' at similarity 0\.[0-4]"):
+        rprae_rt.act("nudge red gently", scene=("red", "green"))
+    guessed = rprae_rt.act("nudge red gently", scene=("red", "green"), strict=False)
+    assert [(g.word, g.part_of_speech, g.assigned) for g in guessed.grounding] == [
+        ("nudge", "verb", True),
+        ("red", "adjective", False),
+        ("gently", "adverb", True),
+    ]
     with pytest.raises(
         ValueError,
-        match=r"gives 3 words for the adjective \('nudge', 'red' and 'gently'\).* 'nudge' -> adjective yellow "
+        match=r"gives 2 words for the verb \('push' and 'pull'\).* 'nudge' -> adjective yellow "
         r"\(nearest trained word 'tawny', similarity 0\.[5-9]",
     ):
-        rprae_rt.act("nudge red gently", scene=("red", "green"))
+        rprae_rt.act("push pull nudge", scene=("red", "green"), strict=False)  # a table word keeps its part
 
 
 VERBS, SPEEDS = ("push", "pull", "slide"), ("slowly", "fast")

@@ -80,6 +80,42 @@ def test_a_missing_or_doubled_part_of_speech_is_refused_saying_how_each_word_rea
         reading.assign([], PARTS, "the the the")
 
 
+def outside(word: str, *by_part: tuple[str, str, float]) -> Grounding:
+    """A word outside the table, read by its nearest trained word: the part of by_part's highest similarity."""
+    parts = tuple((p, group, f"{group}-word", sim) for p, group, sim in by_part)
+    part, group, nearest, sim = max(parts, key=lambda b: b[3])
+    return Grounding(word, group, part, nearest, sim, False, by_part=parts)
+
+
+def test_a_command_of_one_word_per_part_is_read_by_its_structure_when_its_nearest_words_are_not():
+    nudge = outside("nudge", ("verb", "push", 0.29), ("adjective", "yellow", 0.83), ("adverb", "slowly", 0.1))
+    roles = reading.assign([nudge, g("red", "red", "adjective"), g("fast", "fast", "adverb")], PARTS, "nudge red fast")
+    assert [(r.word, r.part_of_speech, r.group, r.similarity, r.assigned) for r in roles] == [
+        ("nudge", "verb", "push", 0.29, True),
+        ("red", "adjective", "red", 1.0, False),
+        ("fast", "adverb", "fast", 1.0, False),
+    ]
+    assert "the verb the other words leave: nearest trained verb 'push-word', similarity 0.29" in roles[0].why()
+    assert roles[0].weak(0.5)  # the refusal threshold judges the part it was given
+
+
+def test_two_words_outside_the_table_take_the_parts_of_the_highest_summed_similarity():
+    a = outside("a", ("verb", "pull", 0.5), ("adjective", "green", 0.9), ("adverb", "fast", 0.4))
+    b = outside("b", ("verb", "push", 0.2), ("adjective", "yellow", 0.8), ("adverb", "slowly", 0.3))
+    roles = reading.assign([a, b, g("red", "red", "adjective")], PARTS, "a b red")
+    assert [(r.word, r.part_of_speech) for r in roles] == [("a", "verb"), ("red", "adjective"), ("b", "adverb")]
+
+
+def test_structure_never_moves_a_table_word_nor_reads_a_command_of_more_or_fewer_words():
+    nudge = outside("nudge", ("verb", "push", 0.29), ("adjective", "yellow", 0.83), ("adverb", "slowly", 0.1))
+    with pytest.raises(ValueError, match="gives 2 words for the verb"):  # 'red' keeps its part: nudge has none left
+        reading.assign([g("push", "push", "verb"), g("pull", "pull", "verb"), nudge], PARTS, "push pull nudge")
+    with pytest.raises(ValueError, match="'nudge red' gives 2 words for the adjective"):
+        reading.assign([nudge, g("red", "red", "adjective")], PARTS, "nudge red")
+    with pytest.raises(ValueError, match="gives 3 words for the adjective"):
+        reading.assign([nudge, g("red", "red", "adjective"), g("fast", "fast", "adverb"), nudge], PARTS, "x")
+
+
 def test_an_error_lists_the_reading_of_a_few_words_then_counts_the_rest():
     said = [g("push", "push", "verb")] * 20
     with pytest.raises(ValueError, match="gives 20 words for the verb") as e:

@@ -68,6 +68,7 @@ class Model:
         pretrained = self._embed(self._trained)
         self._pretrained = pretrained
         self._trained_parts = [self._reads_as[w][1] for w in self._trained]
+        self._part_rows = {p: np.flatnonzero(np.asarray(self._trained_parts) == p) for p in self._slots}
         self._pretrained_centre = pretrained.mean(axis=0)
         self._pretrained_unit = unit_rows(pretrained - self._pretrained_centre)
         trained = self._retrofit(pretrained)
@@ -201,8 +202,20 @@ class Model:
             nearest = self._trained[int(s.argmax())]
             group, pos = self._reads_as.get(w) or self._reads_as[nearest]
             table_word = w in self._reads_as  # its group is known: no guesses needed
-            guesses = () if table_word else self._guesses(s)
-            out.append(Grounding(w, group, pos, nearest, float(s.max()), table_word, w not in self._index, guesses))
+            guesses, by_part = ((), ()) if table_word else (self._guesses(s), self._by_part(s))
+            out.append(
+                Grounding(w, group, pos, nearest, float(s.max()), table_word, w not in self._index, guesses, by_part)
+            )
+        return tuple(out)
+
+    def _by_part(self, sims: np.ndarray) -> tuple[tuple[str, str, str, float], ...]:
+        """For each part of speech: (part, group, the nearest trained word of that part, its similarity)."""
+        out = []
+        for part, rows in self._part_rows.items():
+            if not rows.size:
+                continue
+            k = int(rows[sims[rows].argmax()])
+            out.append((part, self.manifest.groups[self._trained[k]], self._trained[k], float(sims[k])))
         return tuple(out)
 
     def _guesses(self, sims: np.ndarray, n: int = 3) -> tuple[tuple[str, float], ...]:
@@ -234,7 +247,8 @@ class Model:
                 raise ValueError(
                     f"{color.word!r} reads as {color.group}, which is not in the scene ({scene[0]}, {scene[1]})"
                 )
-        rows = [0, *[1 + grounding.index(g) for g in roles]]
+        row = {g.word: 1 + k for k, g in enumerate(grounding)}  # one word, one vector: a repeat has the same row
+        rows = [0, *[row[g.word] for g in roles]]
         acted = tuple(g.word for g in roles)
         # the prior acts on the words as read: their grounding and refusal are of the undrawn vectors
         vectors, drawn = self._drawn(pretrained[rows[1:]], acted, [g.part_of_speech for g in roles])

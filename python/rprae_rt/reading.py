@@ -4,12 +4,17 @@
 what each word means (the part of speech of the group it grounds in), in any
 order; English function words and the bundle's object nouns are ignored, case
 and punctuation do not matter. A command gives exactly one word of each part of
-speech, or it is refused with a message that says how each word was read.
+speech (by its words' nearest trained words, else, for a command of one word
+per part, by its structure: `by_structure`), or it is refused with a message
+that says how each word was read.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import itertools
 import json
+import math
 import re
 import unicodedata
 from collections.abc import Collection, Iterable, Sequence
@@ -41,14 +46,33 @@ class Grounding:
     in_table: bool  # the word is one of the bundle's synonym-table words: its group is the table's
     encoded: bool = False  # the word's vector came from the bundle's word encoder: its embeddings table lacks it
     guesses: tuple[tuple[str, float], ...] = ()  # outside the table: the nearest trained word of 3 groups, similarity
+    # outside the table: for each part of speech, (part, group, its nearest trained word of that part, similarity)
+    by_part: tuple[tuple[str, str, str, float], ...] = ()
+    assigned: bool = False  # its part of speech is the one the command's other words leave it, not its nearest's
 
     def weak(self, threshold: float) -> bool:
         """Grounded too weakly to act on: outside the synonym table and below `threshold`."""
         return not self.in_table and self.similarity < threshold
 
+    def as_part(self, part: str) -> Grounding | None:
+        """The word read as `part` (its nearest trained word of that part), or None when by_part lacks it."""
+        found = next((b for b in self.by_part if b[0] == part), None)
+        if found is None:
+            return None
+        _, group, nearest, similarity = found
+        return dataclasses.replace(
+            self, group=group, part_of_speech=part, nearest=nearest, similarity=similarity, assigned=True
+        )
+
     def why(self) -> str:
         """How the word was read, e.g. "'crimson' -> red (nearest trained word 'scarlet', similarity 0.62)"."""
-        how = "a word of the synonym table" if self.in_table else f"nearest trained word {self.nearest!r}"
+        if self.in_table:
+            how = "a word of the synonym table"
+        elif self.assigned:
+            pos = self.part_of_speech
+            how = f"the {pos} the other words leave: nearest trained {pos} {self.nearest!r}"
+        else:
+            how = f"nearest trained word {self.nearest!r}"
         source = ", embedded by the word encoder" if self.encoded else ""
         return f"{self.word!r} -> {self.part_of_speech} {self.group} ({how}, similarity {self.similarity:.2f}{source})"
 
@@ -84,9 +108,15 @@ def content(tokens: Iterable[str], ignore: frozenset[str], text: str) -> tuple[l
 
 
 def assign(grounding: Sequence[Grounding], parts_of_speech: Sequence[str], text: str) -> tuple[Grounding, ...]:
-    """The word of each part of speech, in `parts_of_speech` order; ValueError, saying how the words were
-    read (the first MAX_LISTED), when a part of speech has no word or several."""
+    """The word of each part of speech, in `parts_of_speech` order. When the nearest words do not give one
+    word per part, a command of one word per part is read by its structure (`by_structure`); otherwise
+    ValueError, saying how the words were read (the first MAX_LISTED), when a part has no word or several."""
     by_part = {p: [g for g in grounding if g.part_of_speech == p] for p in parts_of_speech}
+    if all(len(found) == 1 for found in by_part.values()):
+        return tuple(by_part[p][0] for p in parts_of_speech)
+    structured = by_structure(grounding, parts_of_speech)
+    if structured is not None:
+        return structured
     read = "; ".join(g.why() for g in grounding[:MAX_LISTED]) or "no word that carries meaning"
     if len(grounding) > MAX_LISTED:
         read += f"; and {len(grounding) - MAX_LISTED} more words"
@@ -101,6 +131,27 @@ def assign(grounding: Sequence[Grounding], parts_of_speech: Sequence[str], text:
     if missing:
         raise ValueError(f"{text!r} gives no {' and no '.join(missing)}. Read: {read}")
     return tuple(by_part[p][0] for p in parts_of_speech)
+
+
+def by_structure(grounding: Sequence[Grounding], parts_of_speech: Sequence[str]) -> tuple[Grounding, ...] | None:
+    """A command of exactly one word per part of speech, read so: the table's words keep their part, the
+    others take the parts left, in the way of the highest summed similarity (Grounding.by_part); in
+    `parts_of_speech` order. None when the words are not one per part, or the table's words give a part twice."""
+    if len(grounding) != len(parts_of_speech):
+        return None
+    best: list[Grounding] | None = None
+    best_total = -math.inf
+    for order in itertools.permutations(parts_of_speech):
+        read = [g if g.part_of_speech == p else None if g.in_table else g.as_part(p) for g, p in zip(grounding, order)]
+        if any(r is None for r in read):
+            continue
+        chosen = [r for r in read if r is not None]
+        total = sum(r.similarity for r in chosen if not r.in_table)
+        if total > best_total:
+            best, best_total = chosen, total
+    if best is None:
+        return None
+    return tuple(next(r for r in best if r.part_of_speech == p) for p in parts_of_speech)
 
 
 def refuse_weak(roles: Sequence[Grounding], threshold: float, text: str) -> None:

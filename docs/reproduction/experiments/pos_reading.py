@@ -9,7 +9,9 @@ words of that part of speech (its similarity is the one the refusal threshold ju
 on the vector the neighbour prior draws; and each part of speech assigned by the command's structure (one
 word per part, the assignment of the highest summed similarity). Every command of
 `rprae synonyms` (tests/data/thesaurus.json), achieved by Metric 3's proxy, with and without the bundle's
-refusal threshold; then each thesaurus word's part of speech as each reading gives it.
+refusal threshold; then each thesaurus word's part of speech as each reading gives it. Measured
+(pos-reading.txt) before act() adopted the assigned reading (weight 0, where the nearest words do not give
+one word per part): the first row was then act()'s nearest-only reading.
 """
 
 from __future__ import annotations
