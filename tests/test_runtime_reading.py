@@ -6,6 +6,8 @@ import json
 from pathlib import Path
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from rprae_rt import nao, reading
 from rprae_rt.reading import FUNCTION_WORDS, Grounding
@@ -114,6 +116,37 @@ def test_structure_never_moves_a_table_word_nor_reads_a_command_of_more_or_fewer
         reading.assign([nudge, g("red", "red", "adjective")], PARTS, "nudge red")
     with pytest.raises(ValueError, match="gives 3 words for the adjective"):
         reading.assign([nudge, g("red", "red", "adjective"), g("fast", "fast", "adverb"), nudge], PARTS, "x")
+
+
+GROUP_OF = {"verb": "push", "adjective": "red", "adverb": "fast"}
+SIMILARITY = st.floats(-1, 1, allow_nan=False)
+
+
+@st.composite
+def read_words(draw: st.DrawFn) -> Grounding:
+    """A table word of any part, or a word outside the table with a similarity for every part."""
+    if draw(st.booleans()):
+        part = draw(st.sampled_from(PARTS))
+        return g(f"t-{part}", GROUP_OF[part], part)
+    return outside(draw(st.sampled_from("abcd")), *((p, GROUP_OF[p], draw(SIMILARITY)) for p in PARTS))
+
+
+@given(st.lists(read_words(), max_size=5))
+def test_a_reading_gives_each_part_one_word_keeps_table_words_parts_or_is_refused(grounding):
+    nearest = {p: [x for x in grounding if x.part_of_speech == p] for p in PARTS}
+    try:
+        roles = reading.assign(grounding, PARTS, "a command")
+    except ValueError:
+        assert reading.by_structure(grounding, PARTS) is None
+        assert any(len(found) != 1 for found in nearest.values())
+        return
+    assert [r.part_of_speech for r in roles] == list(PARTS)
+    assert all(r in grounding for r in roles if r.in_table)  # a table word is never read as another part
+    assert all(r.assigned or r in grounding for r in roles)
+    if all(len(found) == 1 for found in nearest.values()):
+        assert roles == tuple(nearest[p][0] for p in PARTS)  # a command read by its nearest words is read so
+    else:
+        assert len(grounding) == len(PARTS) and not any(r.in_table and r.assigned for r in roles)
 
 
 def test_an_error_lists_the_reading_of_a_few_words_then_counts_the_rest():
