@@ -616,7 +616,7 @@ def _through_prior(ctx: Context) -> str:
                 ways = (("as trained", ctx.results), ("through the prior", ctx.drawn))
                 judged += [_table6_over(e, how, both, results) for how, results in ways]
     measured = sum(r.name in ctx.drawn for r in ctx.runs)
-    targets_line = f"\n\nTable VI's target over the same runs:\n\n{chr(10).join(judged)}" if judged else ""
+    targets_line = "\n\nTable VI's target over the same runs:\n\n" + "\n".join(judged) if judged else ""
     return title + (
         f"The prior {neighbour_prior.spec(prior)} (part=share/temperature; {prior.chosen_on}). "
         "Test actions (%), as trained → through the prior, means over the runs evaluated both ways "
