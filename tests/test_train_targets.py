@@ -60,3 +60,12 @@ def test_a_missing_value_is_not_met():
     run = paper_like(0.01)
     run["reenact"]["dtw"] = float("nan")
     assert "DTW at most 3: **not met**" in judged({"rprae": run})
+
+
+def test_a_rate_that_misses_its_bound_does_not_read_as_the_bound():
+    run = paper_like(0.01)
+    run["reenact"]["speed"] = 1 - 3 / (15 * 432)
+    assert "DTW at most 3: **not met** (100.0%, 99.95%," in judged({"rprae": run})
+    run = paper_like(0.01)
+    run["summary"]["test"]["speed"]["1"] = 0.9775  # the paper's 97.78
+    assert "missed: test actions 1 unseen 97.75% vs 97.78%)" in judged({"rprae": run})

@@ -39,7 +39,7 @@ def _reenactment(e: str, ours: Callable[[Pick], float]) -> str:
     return (
         f"- `{e}`: reenactment of all 432 recordings, verb and arm right at least 99.5%, "
         f"speed 100%, DTW at most 3: {_met(ok)} "
-        f"({100 * re['movement']:.1f}%, {100 * re['speed']:.1f}%, {re['dtw']:.2f})."
+        f"({_apart(re['movement'], 0.995)[0]}, {_apart(re['speed'], 1.0)[0]}, {re['dtw']:.2f})."
     )
 
 
@@ -154,7 +154,8 @@ def _bound_line(e: str, what: str, cells: list[Cell], text: Callable[[float], st
     ]
     if not missed:
         return f"- `{e}`: {what}: {_met(True)} (all {len(cells)} cells)."
-    listed = "; ".join(f"{name} {text(ours)} vs {text(bound)}" for name, ours, bound in missed)
+    shown = [_apart(ours, bound) if text is _percent else (text(ours), text(bound)) for _, ours, bound in missed]
+    listed = "; ".join(f"{name} {a} vs {b}" for (name, _, _), (a, b) in zip(missed, shown))
     return f"- `{e}`: {what}: {_met(False)} ({len(cells) - len(missed)} of {len(cells)} cells; missed: {listed})."
 
 
@@ -164,6 +165,16 @@ def _dtw(v: float) -> str:
 
 def _percent(v: float) -> str:
     return f"{100 * v:.1f}%"
+
+
+def _apart(ours: float, bound: float) -> tuple[str, str]:
+    """Both rates in percent with the fewest decimals (1 to 3) at which they differ, so that a rate that misses
+    its bound does not read as the bound (a reenactment speed of 99.95% is not "100.0%")."""
+    for digits in (1, 2, 3):
+        shown = f"{100 * ours:.{digits}f}%", f"{100 * bound:.{digits}f}%"
+        if shown[0] != shown[1]:
+            break
+    return shown
 
 
 def _met(ok: bool) -> str:
