@@ -64,7 +64,7 @@ def _table4(e: str, ours: Callable[[Pick], float]) -> str:
 def _table5(e: str, ours: Callable[[Pick], float]) -> str:
     t = paper.tables()
     cells = _unseen_cells(ours, "speed", lambda split, n: t.speed[split]["rprae"][n], lower=False)
-    return _bound_line(e, "speed success at or above Table V's rPRAE in every cell with unseen words", cells, _percent)
+    return _bound_line(e, "speed success at or above Table V's rPRAE in every cell with unseen words", cells, _apart)
 
 
 def _unseen_cells(
@@ -86,7 +86,7 @@ def table6(e: str, ours: Callable[[Pick], float]) -> str:
         for split, words in SPLIT_NAMES
         for c in t.columns
     ]
-    return _bound_line(e, "the proxy at or above Table VI's rPRAE (the robot) in every column", cells, _percent)
+    return _bound_line(e, "the proxy at or above Table VI's rPRAE (the robot) in every column", cells, _apart)
 
 
 def _experiment1(e: str, ours: Callable[[Pick], float]) -> str:
@@ -106,7 +106,7 @@ def _above_prae(e: str, ours: Callable[..., float]) -> str:
         for split, words in SPLIT_NAMES
         for c in paper.tables().columns[1:]
     ]
-    return _bound_line(e, "rPRAE's proxy at or above PRAE's in every unseen-word column of Table VI", cells, _percent)
+    return _bound_line(e, "rPRAE's proxy at or above PRAE's in every unseen-word column of Table VI", cells, _apart)
 
 
 def _consistency(mean: Mean, rprae: Sequence[str], wrong: float | None) -> str:
@@ -145,7 +145,7 @@ def _consistency(mean: Mean, rprae: Sequence[str], wrong: float | None) -> str:
     )
 
 
-def _bound_line(e: str, what: str, cells: list[Cell], text: Callable[[float], str]) -> str:
+def _bound_line(e: str, what: str, cells: list[Cell], text: Callable[[float, float], tuple[str, str]]) -> str:
     """A target over many cells: met when every cell is within its bound; else the cells that are not."""
     missed = [
         (name, ours, bound)
@@ -154,17 +154,12 @@ def _bound_line(e: str, what: str, cells: list[Cell], text: Callable[[float], st
     ]
     if not missed:
         return f"- `{e}`: {what}: {_met(True)} (all {len(cells)} cells)."
-    shown = [_apart(ours, bound) if text is _percent else (text(ours), text(bound)) for _, ours, bound in missed]
-    listed = "; ".join(f"{name} {a} vs {b}" for (name, _, _), (a, b) in zip(missed, shown))
+    listed = "; ".join(f"{name} {' vs '.join(text(ours, bound))}" for name, ours, bound in missed)
     return f"- `{e}`: {what}: {_met(False)} ({len(cells) - len(missed)} of {len(cells)} cells; missed: {listed})."
 
 
-def _dtw(v: float) -> str:
-    return f"{v:.2f}"
-
-
-def _percent(v: float) -> str:
-    return f"{100 * v:.1f}%"
+def _dtw(ours: float, bound: float) -> tuple[str, str]:
+    return f"{ours:.2f}", f"{bound:.2f}"
 
 
 def _apart(ours: float, bound: float) -> tuple[str, str]:
