@@ -20,6 +20,7 @@ import unicodedata
 from collections.abc import Collection, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import NoReturn
 
 _WORD = re.compile(r"[^\W\d_]+(?:['’-][^\W\d_]+)*")
 
@@ -112,11 +113,16 @@ def assign(grounding: Sequence[Grounding], parts_of_speech: Sequence[str], text:
     word per part, a command of one word per part is read by its structure (`by_structure`); otherwise
     ValueError, saying how the words were read (the first MAX_LISTED), when a part has no word or several."""
     by_part = {p: [g for g in grounding if g.part_of_speech == p] for p in parts_of_speech}
-    if all(len(found) == 1 for found in by_part.values()):
-        return tuple(by_part[p][0] for p in parts_of_speech)
-    structured = by_structure(grounding, parts_of_speech)
-    if structured is not None:
+    if any(len(found) != 1 for found in by_part.values()):
+        structured = by_structure(grounding, parts_of_speech)
+        if structured is None:
+            _refuse(grounding, by_part, text)
         return structured
+    return tuple(by_part[p][0] for p in parts_of_speech)
+
+
+def _refuse(grounding: Sequence[Grounding], by_part: dict[str, list[Grounding]], text: str) -> NoReturn:
+    """ValueError for a command whose part of speech `by_part` has no word or several."""
     read = "; ".join(g.why() for g in grounding[:MAX_LISTED]) or "no word that carries meaning"
     if len(grounding) > MAX_LISTED:
         read += f"; and {len(grounding) - MAX_LISTED} more words"
@@ -128,9 +134,7 @@ def assign(grounding: Sequence[Grounding], parts_of_speech: Sequence[str], text:
             said = ", ".join(names[:-1]) + f" and {names[-1]}"
             raise ValueError(f"{text!r} gives {len(found)} words for the {part} ({said}); it needs one. Read: {read}")
     missing = [p for p, found in by_part.items() if not found]
-    if missing:
-        raise ValueError(f"{text!r} gives no {' and no '.join(missing)}. Read: {read}")
-    return tuple(by_part[p][0] for p in parts_of_speech)
+    raise ValueError(f"{text!r} gives no {' and no '.join(missing)}. Read: {read}")
 
 
 def by_structure(grounding: Sequence[Grounding], parts_of_speech: Sequence[str]) -> tuple[Grounding, ...] | None:
