@@ -17,6 +17,7 @@ FILE = Path(__file__).with_name("paper_tables.json")
 SPLITS = {"train": "training_actions", "test": "test_actions"}
 MODELS = {"rprae": "rPRAE", "prae": "PRAE"}
 N_UNSEEN = ("0", "1", "2", "3")
+PATTERNS = {"train": 54, "test": 18}  # action patterns per split; the robot's Table VI is one trial of each
 
 
 @dataclass(frozen=True)

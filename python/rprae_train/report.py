@@ -364,7 +364,35 @@ def _table6(ctx: Context) -> str:
         "## Table VI: task achievement, the proxy (Metric 3)\n\n"
         + tables
         + "\n\n"
+        + _gain_over_prae(ctx)
         + _by_unseen_tables(ctx, "proxy", _percent)
+    )
+
+
+def _gain_over_prae(ctx: Context) -> str:
+    """rPRAE's mean minus PRAE's in each column of Table VI (points), for each embeddings both ran with, beside
+    the paper's: the paper's claim is this gain, which a weaker table of embeddings lowers in both models alike."""
+    t = paper.tables()
+    both = [e for label, e in _groups(ctx) if label == "rprae" and ("prae", e) in _groups(ctx)]
+    if not both:
+        return ""
+
+    def gain(split: str, e: str, c: str) -> str:
+        rprae, prae = (
+            _stats(_values(ctx, label, e, at("by_parts_of_speech", split, c)))[0] for label in ("rprae", "prae")
+        )
+        return "–" if (rprae - prae) != (rprae - prae) else f"{100 * (rprae - prae):+.1f}"
+
+    tables = []
+    for split, words in SPLIT_NAMES:
+        paper_row = [
+            f"{100 * (t.achievement[split]['rprae'][c] - t.achievement[split]['prae'][c]):+.1f}" for c in t.columns
+        ]
+        rows = [[f"rPRAE − PRAE, {e}", *(gain(split, e, c) for c in t.columns)] for e in both]
+        tables.append(f"{words}:\n\n" + _table(["", *t.columns], [*rows, ["rPRAE − PRAE, *paper*", *paper_row]]))
+    return (
+        "rPRAE's gain over PRAE (percentage points: the difference of the two models' means), ours beside the "
+        "paper's:\n\n" + "\n\n".join(tables) + "\n\n"
     )
 
 
@@ -627,21 +655,16 @@ def _through_prior(ctx: Context) -> str:
 
 def _table6_over(e: str, how: str, names: list[str], results: dict[str, RunResult]) -> str:
     """targets.table6 over the runs `names` only, read from `results`."""
-    return targets.table6(f"{e}, {how}", lambda pick: _stats([pick(results[n]) for n in names])[0])
+    return targets.table6(f"{e}, {how}", lambda pick: targets.Sample.of([pick(results[n]) for n in names]))
 
 
 def _targets(ctx: Context) -> str:
-    def mean(label: str, embeddings: str, pick: Pick) -> float:
-        return _mean(ctx, label, embeddings, pick)
+    def values(label: str, embeddings: str, pick: Pick) -> list[float]:
+        return _values(ctx, label, embeddings, pick)
 
     rprae = list(dict.fromkeys(r.embeddings for r in ctx.runs if r.label == "rprae"))
     prae = {r.embeddings for r in ctx.runs if r.label == "prae"}
-    return targets.section(mean, rprae, prae, ctx.distances.get("other"))
-
-
-def _mean(ctx: Context, label: str, e: str, pick: Pick) -> float:
-    """The mean over the runs of one model and embeddings (NaN when none has the value)."""
-    return _stats(_values(ctx, label, e, pick))[0]
+    return targets.section(values, rprae, prae, ctx.distances.get("other"))
 
 
 def _figures(ctx: Context) -> str:

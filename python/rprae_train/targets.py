@@ -1,26 +1,68 @@
 """A report's Targets section: the action-fidelity issue's targets, judged on rPRAE's means over folds (and seeds)
-for each embeddings, each met or not with the measured value; a target over many cells names the cells it missed.
+for each embeddings, each met or not with the measured value; a target over many cells names the cells it missed,
+each with its standard error over the runs and, for Table VI, how likely the robot's count is at our rate.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Collection, Sequence
+from dataclasses import dataclass
+
+from scipy.stats import binom
 
 from rprae_train import paper
 from rprae_train.results import N_UNSEEN, SPLIT_NAMES, Pick, at
 
-Mean = Callable[[str, str, Pick], float]  # (model label, embeddings, pick): the mean over its runs, NaN if none
-Cell = tuple[str, float, float, bool]  # (what, ours, bound, lower is better)
+Values = Callable[[str, str, Pick], Sequence[float]]  # (model label, embeddings, pick): one value per run
 
 
-def section(mean: Mean, rprae: Sequence[str], prae: Collection[str], other_distance: float | None) -> str:
-    """`rprae`: the embeddings rPRAE ran with, in plan order; `prae`: those PRAE ran with; `other_distance`: the
-    data's mean DTW between recordings of another verb or arm (metrics.recording_distances), if known."""
+@dataclass(frozen=True)
+class Sample:
+    """One result over the runs of a model; a run without the value (NaN: no such cases in its fold) is left out."""
+
+    values: tuple[float, ...]
+
+    @classmethod
+    def of(cls, values: Sequence[float]) -> Sample:
+        return cls(tuple(float(v) for v in values if v == v))
+
+    @property
+    def mean(self) -> float:
+        return math.fsum(self.values) / len(self.values) if self.values else float("nan")
+
+    @property
+    def se(self) -> float:
+        """The standard error of the mean (sample sd / sqrt(runs)); NaN under two runs."""
+        n = len(self.values)
+        if n < 2:
+            return float("nan")
+        m = self.mean
+        return math.sqrt(math.fsum((v - m) ** 2 for v in self.values) / (n - 1) / n)
+
+
+@dataclass(frozen=True)
+class Cell:
+    what: str
+    ours: Sample
+    bound: float
+    lower: bool  # lower is better
+    trials: int | None = None  # the paper's trials behind `bound` (Table VI: one per pattern), if known
+
+    def met(self) -> bool:
+        m = self.ours.mean
+        return m <= self.bound if self.lower else m >= self.bound
+
+
+def section(values: Values, rprae: Sequence[str], prae: Collection[str], other_distance: float | None) -> str:
+    """`values`: a result's value in each run of a model; `rprae`: the embeddings rPRAE ran with, in plan order;
+    `prae`: those PRAE ran with; `other_distance`: the data's mean DTW between recordings of another verb or arm
+    (metrics.recording_distances), if known."""
     lines = []
     for e in rprae:
 
-        def ours(pick: Pick, label: str = "rprae", e: str = e) -> float:
-            return mean(label, e, pick)
+        def ours(pick: Pick, label: str = "rprae", e: str = e) -> Sample:
+            return Sample.of(values(label, e, pick))
 
         lines += [_reenactment(e, ours), *(_seen(e, ours, split, words) for split, words in SPLIT_NAMES)]
         lines += [_table4(e, ours), _table5(e, ours), table6(e, ours), _experiment1(e, ours)]
@@ -28,13 +70,20 @@ def section(mean: Mean, rprae: Sequence[str], prae: Collection[str], other_dista
             lines.append(_above_prae(e, ours))
     return (
         "## Targets (means over the runs; the bounds are the paper's rPRAE unless said)\n\n"
+        "A missed cell gives our mean ± its standard error over the runs. The robot's Table VI is one trial per "
+        f"pattern ({paper.PATTERNS['train']} training, {paper.PATTERNS['test']} test patterns): a missed cell of "
+        "it also gives the robot's count and P, the binomial chance that as many trials at our rate achieve that "
+        "count or more; where P is 0.05 or more, the robot's figure is within what its trials show at our rate.\n\n"
         + "\n".join(lines)
-        + _consistency(mean, rprae, other_distance)
+        + _consistency(values, rprae, other_distance)
     )
 
 
-def _reenactment(e: str, ours: Callable[[Pick], float]) -> str:
-    re = {k: ours(at("reenact", k)) for k in ("movement", "speed", "dtw")}
+Ours = Callable[[Pick], Sample]
+
+
+def _reenactment(e: str, ours: Ours) -> str:
+    re = {k: ours(at("reenact", k)).mean for k in ("movement", "speed", "dtw")}
     ok = re["movement"] >= 0.995 and re["speed"] >= 1.0 and re["dtw"] <= 3.0
     return (
         f"- `{e}`: reenactment of all 432 recordings, verb and arm right at least 99.5%, "
@@ -43,9 +92,9 @@ def _reenactment(e: str, ours: Callable[[Pick], float]) -> str:
     )
 
 
-def _seen(e: str, ours: Callable[[Pick], float], split: str, words: str) -> str:
+def _seen(e: str, ours: Ours, split: str, words: str) -> str:
     t = paper.tables()
-    dtw, proxy = ours(at("summary", split, "dtw", "0")), ours(at("summary", split, "proxy", "0"))
+    dtw, proxy = ours(at("summary", split, "dtw", "0")).mean, ours(at("summary", split, "proxy", "0")).mean
     dtw_max = t.dtw[split]["rprae"]["0"][0]
     proxy_min = 0.99 if split == "train" else t.achievement[split]["rprae"]["none"]
     return (
@@ -55,53 +104,59 @@ def _seen(e: str, ours: Callable[[Pick], float], split: str, words: str) -> str:
     )
 
 
-def _table4(e: str, ours: Callable[[Pick], float]) -> str:
+def _table4(e: str, ours: Ours) -> str:
     t = paper.tables()
     cells = _unseen_cells(ours, "dtw", lambda split, n: t.dtw[split]["rprae"][n][0], lower=True, prefix="DTW ")
     return _bound_line(e, "with unseen words, DTW at or below the paper's rPRAE in every cell of Table IV", cells, _dtw)
 
 
-def _table5(e: str, ours: Callable[[Pick], float]) -> str:
+def _table5(e: str, ours: Ours) -> str:
     t = paper.tables()
     cells = _unseen_cells(ours, "speed", lambda split, n: t.speed[split]["rprae"][n], lower=False)
     return _bound_line(e, "speed success at or above Table V's rPRAE in every cell with unseen words", cells, _apart)
 
 
 def _unseen_cells(
-    ours: Callable[[Pick], float], key: str, bound: Callable[[str, str], float], lower: bool, prefix: str = ""
+    ours: Ours, key: str, bound: Callable[[str, str], float], lower: bool, prefix: str = ""
 ) -> list[Cell]:
     """One cell per split and number of unseen words (1-3) of the summary's `key`, against `bound(split, n)`."""
     return [
-        (f"{prefix}{words} {n} unseen", ours(at("summary", split, key, n)), bound(split, n), lower)
+        Cell(f"{prefix}{words} {n} unseen", ours(at("summary", split, key, n)), bound(split, n), lower)
         for split, words in SPLIT_NAMES
         for n in N_UNSEEN[1:]
     ]
 
 
-def table6(e: str, ours: Callable[[Pick], float]) -> str:
-    """The Table VI target's line for `e`, with `ours(pick)` the mean of a result over its runs."""
+def table6(e: str, ours: Ours) -> str:
+    """The Table VI target's line for `e`, with `ours(pick)` a result over its runs."""
     t = paper.tables()
     cells = [
-        (f"{words} {c}", ours(at("by_parts_of_speech", split, c)), t.achievement[split]["rprae"][c], False)
+        Cell(
+            f"{words} {c}",
+            ours(at("by_parts_of_speech", split, c)),
+            t.achievement[split]["rprae"][c],
+            lower=False,
+            trials=paper.PATTERNS[split],
+        )
         for split, words in SPLIT_NAMES
         for c in t.columns
     ]
     return _bound_line(e, "the proxy at or above Table VI's rPRAE (the robot) in every column", cells, _apart)
 
 
-def _experiment1(e: str, ours: Callable[[Pick], float]) -> str:
+def _experiment1(e: str, ours: Ours) -> str:
     bound = paper.tables().experiment1["test"]
-    e1 = ours(at("summary", "test", "experiment1"))
+    e1 = ours(at("summary", "test", "experiment1")).mean
     return f"- `{e}`: Experiment 1 on test actions at least {100 * bound:.2f}%: {_met(e1 >= bound)} ({100 * e1:.1f}%)."
 
 
-def _above_prae(e: str, ours: Callable[..., float]) -> str:
+def _above_prae(e: str, ours: Callable[..., Sample]) -> str:
     cells = [
-        (
+        Cell(
             f"{words} {c}",
             ours(at("by_parts_of_speech", split, c)),
-            ours(at("by_parts_of_speech", split, c), "prae"),
-            False,
+            ours(at("by_parts_of_speech", split, c), "prae").mean,
+            lower=False,
         )
         for split, words in SPLIT_NAMES
         for c in paper.tables().columns[1:]
@@ -109,7 +164,7 @@ def _above_prae(e: str, ours: Callable[..., float]) -> str:
     return _bound_line(e, "rPRAE's proxy at or above PRAE's in every unseen-word column of Table VI", cells, _apart)
 
 
-def _consistency(mean: Mean, rprae: Sequence[str], wrong: float | None) -> str:
+def _consistency(values: Values, rprae: Sequence[str], wrong: float | None) -> str:
     """What the paper's own Table IV says of its generated test actions, beside its robot's Table VI.
 
     A generated trajectory is about as far from its recording as a right movement is (the DTW with seen words on
@@ -126,7 +181,7 @@ def _consistency(mean: Mean, rprae: Sequence[str], wrong: float | None) -> str:
     ours = []
     for e in rprae:
         test, right, proxy = (
-            mean("rprae", e, at("summary", split, k, "0"))
+            Sample.of(values("rprae", e, at("summary", split, k, "0"))).mean
             for split, k in (("test", "dtw"), ("train", "dtw"), ("test", "proxy"))
         )
         if test == test:
@@ -147,15 +202,24 @@ def _consistency(mean: Mean, rprae: Sequence[str], wrong: float | None) -> str:
 
 def _bound_line(e: str, what: str, cells: list[Cell], text: Callable[[float, float], tuple[str, str]]) -> str:
     """A target over many cells: met when every cell is within its bound; else the cells that are not."""
-    missed = [
-        (name, ours, bound)
-        for name, ours, bound, lower in cells
-        if not (ours <= bound if lower else ours >= bound) or ours != ours
-    ]
+    missed = [c for c in cells if not c.met()]
     if not missed:
         return f"- `{e}`: {what}: {_met(True)} (all {len(cells)} cells)."
-    listed = "; ".join(f"{name} {' vs '.join(text(ours, bound))}" for name, ours, bound in missed)
+    listed = "; ".join(_missed(c, text) for c in missed)
     return f"- `{e}`: {what}: {_met(False)} ({len(cells) - len(missed)} of {len(cells)} cells; missed: {listed})."
+
+
+def _missed(c: Cell, text: Callable[[float, float], tuple[str, str]]) -> str:
+    ours, bound = text(c.ours.mean, c.bound)
+    percent = ours.endswith("%")
+    se = c.ours.se * (100 if percent else 1)
+    spread = "" if se != se else f" ± {se:.{1 if percent else 2}f}"
+    said = f"{c.what} {ours}{spread} vs {bound}"
+    if c.trials is None or c.ours.mean != c.ours.mean:
+        return said
+    count = round(c.bound * c.trials)
+    p = float(binom.sf(count - 1, c.trials, c.ours.mean))
+    return f"{said} (the robot's {count} of {c.trials}: P {p:.2f})"
 
 
 def _dtw(ours: float, bound: float) -> tuple[str, str]:
