@@ -41,6 +41,9 @@ class Sample:
         return math.sqrt(math.fsum((v - m) ** 2 for v in self.values) / (n - 1) / n)
 
 
+Ours = Callable[[Pick], Sample]  # a result over the runs of rPRAE with one embeddings
+
+
 @dataclass(frozen=True)
 class Cell:
     what: str
@@ -79,9 +82,6 @@ def section(values: Values, rprae: Sequence[str], prae: Collection[str], other_d
     )
 
 
-Ours = Callable[[Pick], Sample]
-
-
 def _reenactment(e: str, ours: Ours) -> str:
     re = {k: ours(at("reenact", k)).mean for k in ("movement", "speed", "dtw")}
     ok = re["movement"] >= 0.995 and re["speed"] >= 1.0 and re["dtw"] <= 3.0
@@ -107,13 +107,13 @@ def _seen(e: str, ours: Ours, split: str, words: str) -> str:
 def _table4(e: str, ours: Ours) -> str:
     t = paper.tables()
     cells = _unseen_cells(ours, "dtw", lambda split, n: t.dtw[split]["rprae"][n][0], lower=True, prefix="DTW ")
-    return _bound_line(e, "with unseen words, DTW at or below the paper's rPRAE in every cell of Table IV", cells, _dtw)
+    return _bound_line(e, "with unseen words, DTW at or below the paper's rPRAE in every cell of Table IV", cells, DTW)
 
 
 def _table5(e: str, ours: Ours) -> str:
     t = paper.tables()
     cells = _unseen_cells(ours, "speed", lambda split, n: t.speed[split]["rprae"][n], lower=False)
-    return _bound_line(e, "speed success at or above Table V's rPRAE in every cell with unseen words", cells, _apart)
+    return _bound_line(e, "speed success at or above Table V's rPRAE in every cell with unseen words", cells, RATE)
 
 
 def _unseen_cells(
@@ -141,7 +141,7 @@ def table6(e: str, ours: Ours) -> str:
         for split, words in SPLIT_NAMES
         for c in t.columns
     ]
-    return _bound_line(e, "the proxy at or above Table VI's rPRAE (the robot) in every column", cells, _apart)
+    return _bound_line(e, "the proxy at or above Table VI's rPRAE (the robot) in every column", cells, RATE)
 
 
 def _experiment1(e: str, ours: Ours) -> str:
@@ -161,7 +161,7 @@ def _above_prae(e: str, ours: Callable[..., Sample]) -> str:
         for split, words in SPLIT_NAMES
         for c in paper.tables().columns[1:]
     ]
-    return _bound_line(e, "rPRAE's proxy at or above PRAE's in every unseen-word column of Table VI", cells, _apart)
+    return _bound_line(e, "rPRAE's proxy at or above PRAE's in every unseen-word column of Table VI", cells, RATE)
 
 
 def _consistency(values: Values, rprae: Sequence[str], wrong: float | None) -> str:
@@ -200,21 +200,19 @@ def _consistency(values: Values, rprae: Sequence[str], wrong: float | None) -> s
     )
 
 
-def _bound_line(e: str, what: str, cells: list[Cell], text: Callable[[float, float], tuple[str, str]]) -> str:
+def _bound_line(e: str, what: str, cells: list[Cell], unit: Unit) -> str:
     """A target over many cells: met when every cell is within its bound; else the cells that are not."""
     missed = [c for c in cells if not c.met()]
     if not missed:
         return f"- `{e}`: {what}: {_met(True)} (all {len(cells)} cells)."
-    listed = "; ".join(_missed(c, text) for c in missed)
+    listed = "; ".join(_missed(c, unit) for c in missed)
     return f"- `{e}`: {what}: {_met(False)} ({len(cells) - len(missed)} of {len(cells)} cells; missed: {listed})."
 
 
-def _missed(c: Cell, text: Callable[[float, float], tuple[str, str]]) -> str:
-    ours, bound = text(c.ours.mean, c.bound)
-    percent = ours.endswith("%")
-    se = c.ours.se * (100 if percent else 1)
-    spread = "" if se != se else f" ± {se:.{1 if percent else 2}f}"
-    said = f"{c.what} {ours}{spread} vs {bound}"
+def _missed(c: Cell, unit: Unit) -> str:
+    ours, bound = unit.pair(c.ours.mean, c.bound)
+    se = c.ours.se
+    said = f"{c.what} {ours}{'' if se != se else f' ± {unit.spread(se)}'} vs {bound}"
     if c.trials is None or c.ours.mean != c.ours.mean:
         return said
     count = round(c.bound * c.trials)
@@ -238,3 +236,15 @@ def _apart(ours: float, bound: float) -> tuple[str, str]:
 
 def _met(ok: bool) -> str:
     return "**met**" if ok else "**not met**"
+
+
+@dataclass(frozen=True)
+class Unit:
+    """How a target's values are shown: ours and the bound side by side, and a standard error."""
+
+    pair: Callable[[float, float], tuple[str, str]]
+    spread: Callable[[float], str]
+
+
+RATE = Unit(_apart, lambda se: f"{100 * se:.1f}")
+DTW = Unit(_dtw, lambda se: f"{se:.2f}")
