@@ -62,6 +62,9 @@ def test_every_table_puts_the_papers_values_beside_ours(reproduction):
     table6 = report.split("## Table VI", 1)[1]
     assert "| model | none | verb | adj | adv | verb+adj | adj+adv | adv+verb | verb+adj+adv |" in table6
     assert "| rPRAE, *paper* | 94.4 | 83.3 | 55.6 | 94.4 | 55.6 | 50.0 | 83.3 | 55.6 |" in table6
+    gain = table6.split("rPRAE's gain over PRAE", 1)[1]
+    assert "| rPRAE − PRAE, *paper* | +5.5 | +11.1 | +27.8 | +5.5 | +27.8 | +22.2 | +22.2 | +27.8 |" in gain
+    assert "| rPRAE − PRAE, glove-6b-50d |" in gain  # PRAE ran with GloVe too
     targets = report.split("## Targets", 1)[1].split("\n## ", 1)[0]
     assert "DTW at most 3.13 (the paper's rPRAE)" in targets and "at least 98.89%" in targets
     assert targets.count("**met**") + targets.count("**not met**") == 8  # 8 targets for rPRAE with PRAE beside it

@@ -371,7 +371,7 @@ def _table6(ctx: Context) -> str:
 
 def _gain_over_prae(ctx: Context) -> str:
     """rPRAE's mean minus PRAE's in each column of Table VI (points), for each embeddings both ran with, beside
-    the paper's: the paper's claim is this gain, which a weaker table of embeddings lowers in both models alike."""
+    the paper's: what the retrofit layer adds, apart from the level that both models' embeddings set."""
     t = paper.tables()
     both = [e for label, e in _groups(ctx) if label == "rprae" and ("prae", e) in _groups(ctx)]
     if not both:
