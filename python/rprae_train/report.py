@@ -101,10 +101,9 @@ def _values(ctx: Context, label: str, embeddings: str, pick: Pick) -> list[float
 
 
 def _stats(values: Sequence[float]) -> tuple[float, float]:
-    v = np.asarray([x for x in values if x == x], dtype=float)  # NaN: a cell with no cases in a fold
-    if len(v) == 0:
-        return float("nan"), float("nan")
-    return float(v.mean()), float(v.std(ddof=1)) if len(v) > 1 else 0.0
+    """(mean, sample sd) over the runs that have the value (NaN: a cell with no cases in a fold)."""
+    sample = targets.Sample.of(values)
+    return sample.mean, sample.sd
 
 
 def _percent(values: Sequence[float], paper_value: float | None = None) -> str:
@@ -373,7 +372,8 @@ def _gain_over_prae(ctx: Context) -> str:
     """rPRAE's mean minus PRAE's in each column of Table VI (points), for each embeddings both ran with, beside
     the paper's: what the retrofit layer adds, apart from the level that both models' embeddings set."""
     t = paper.tables()
-    both = [e for label, e in _groups(ctx) if label == "rprae" and ("prae", e) in _groups(ctx)]
+    groups = _groups(ctx)
+    both = [e for label, e in groups if label == "rprae" and ("prae", e) in groups]
     if not both:
         return ""
 
@@ -381,7 +381,8 @@ def _gain_over_prae(ctx: Context) -> str:
         rprae, prae = (
             _stats(_values(ctx, label, e, at("by_parts_of_speech", split, c)))[0] for label in ("rprae", "prae")
         )
-        return "–" if (rprae - prae) != (rprae - prae) else f"{100 * (rprae - prae):+.1f}"
+        d = rprae - prae
+        return "–" if d != d else f"{100 * d:+.1f}"
 
     tables = []
     for split, words in SPLIT_NAMES:

@@ -32,13 +32,18 @@ class Sample:
         return math.fsum(self.values) / len(self.values) if self.values else float("nan")
 
     @property
-    def se(self) -> float:
-        """The standard error of the mean (sample sd / sqrt(runs)); NaN under two runs."""
-        n = len(self.values)
+    def sd(self) -> float:
+        """The sample standard deviation over the runs; 0 for one run, NaN for none."""
+        n, m = len(self.values), self.mean
         if n < 2:
-            return float("nan")
-        m = self.mean
-        return math.sqrt(math.fsum((v - m) ** 2 for v in self.values) / (n - 1) / n)
+            return 0.0 if n == 1 else float("nan")
+        return math.sqrt(math.fsum((v - m) ** 2 for v in self.values) / (n - 1))
+
+    @property
+    def se(self) -> float:
+        """The standard error of the mean (sd / sqrt(runs)); NaN under two runs."""
+        n = len(self.values)
+        return self.sd / math.sqrt(n) if n > 1 else float("nan")
 
 
 Ours = Callable[[Pick], Sample]  # a result over the runs of rPRAE with one embeddings

@@ -43,11 +43,11 @@ def main() -> None:
     print("|---|---|---|---|---|---|---|---|")
     for table in args.embeddings.split(","):
         right = table_reads_right(table)
+        runs = {model: proxies(args.folder, model, table) for model in ("rprae", "prae")}
         for part in PARTS_OF_SPEECH:
             words = [w for w in right if part_of_speech(group_of(w)) == part]
             wrong = sorted(w for w in words if not right[w])
-            for model in ("rprae", "prae"):
-                got = proxies(args.folder, model, table)
+            for model, got in runs.items():
                 cells = [
                     [p for w in words if w in got and (ok is None or right[w] == ok) for p in got[w]]
                     for ok in (None, True, False)
