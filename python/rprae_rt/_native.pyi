@@ -1,6 +1,9 @@
 # Stubs of the compiled module rprae_rt._native (crates/rprae_native), checked
-# by mypy's stubtest in tests/test_native_stubs.py. Use rprae_rt.dtw and
-# rprae_rt.trajectory instead: they check arguments and pick the dtype.
+# by mypy's stubtest in tests/test_native_stubs.py. Use rprae_rt.dtw,
+# rprae_rt.trajectory and rprae_rt.action_decoder instead: they check
+# arguments and pick the dtype.
+from typing import final
+
 import numpy as np
 import numpy.typing as npt
 
@@ -18,6 +21,7 @@ __all__ = [
     "resample",
     "motion_steps",
     "simd_level",
+    "ActionDecoder",
 ]
 
 _F64 = npt.NDArray[np.float64]
@@ -36,3 +40,17 @@ def denormalize(traj: _F64, lo: list[float], hi: list[float], out: tuple[float, 
 def resample(traj: _F64, length: int) -> _F64: ...
 def motion_steps(traj: _F64, tol: float) -> int: ...
 def simd_level() -> str: ...
+
+@final
+class ActionDecoder:
+    def __new__(
+        cls,
+        joints: int,
+        image: int,
+        units: int,
+        z: int,
+        weights: dict[str, _F32],
+        init_image: bool,
+        arm_of_joint: list[int] | None,
+    ) -> ActionDecoder: ...
+    def decode(self, z: _F32, start: _F32, image: _F32, max_steps: int, threshold: float) -> tuple[_F32, _F32]: ...

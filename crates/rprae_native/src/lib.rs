@@ -1,8 +1,10 @@
 //! The private native module `rprae_rt._native`: thin pyo3 wrappers over
-//! `dtw_core`. Each wrapper converts its arguments, runs the core with the
+//! `dtw_core` (here) and `action_decoder` (`decoder`). Each wrapper converts its arguments, runs the core with the
 //! GIL released, and turns errors into Python exceptions in one place
 //! (`run`). Dtype dispatch, defaults and argument checks that need Python
 //! objects live in `rprae_rt.dtw` and `rprae_rt.trajectory`.
+
+mod decoder;
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::mpsc::{self, RecvTimeoutError};
@@ -239,5 +241,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(resample, m)?)?;
     m.add_function(wrap_pyfunction!(motion_steps, m)?)?;
     m.add_function(wrap_pyfunction!(simd_level, m)?)?;
+    m.add_class::<decoder::ActionDecoder>()?;
     Ok(())
 }
