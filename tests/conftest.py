@@ -11,6 +11,20 @@ import pytest
 from rprae_rt import nao
 
 REPO = Path(__file__).resolve().parents[1]
+TRAINING_FIXTURES = {"tiny_bundle", "reproduction"}  # each trains a model: torch
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """A test of the training package, or one that trains a bundle, is marked `train`; the runtime-only check
+    (.ci/runtime-only, where torch is absent) runs the others. A test that needs torch another way is marked
+    by hand, or fails there."""
+    for item in items:
+        module = getattr(item, "module", None)
+        name = module.__name__ if module is not None else ""
+        if name.startswith(("test_train_", "test_export", "test_bench_")) or TRAINING_FIXTURES & set(
+            getattr(item, "fixturenames", ())
+        ):
+            item.add_marker(pytest.mark.train)
 
 
 def nao_root() -> Path:

@@ -1,4 +1,4 @@
-"""benches/bench_runtime.py runs end to end on the tiny bundle, so it cannot rot."""
+"""benches/bench_runtime.py runs end to end on the tiny bundle, beside the runtime it compares with."""
 
 from __future__ import annotations
 
@@ -21,5 +21,6 @@ def test_bench_prints_both_rows_and_the_targets(tiny_bundle):
         timeout=300,
     )
     assert res.returncode == 0, res.stderr
-    assert "| rprae_rt (onnxruntime) |" in res.stdout and "| PyTorch eager, no_grad |" in res.stdout
-    assert "import rprae_rt:" in res.stdout and "targets: p50 <= 1 ms" in res.stdout
+    for row in ("| rprae_rt |", "| rprae_rt at 8fc122b |", "| PyTorch eager, no_grad |", "| description encoder"):
+        assert row in res.stdout, res.stdout
+    assert "import rprae_rt:" in res.stdout and "target: p50 <= 0.5 ms" in res.stdout

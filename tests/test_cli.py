@@ -75,6 +75,30 @@ def test_describe_names_a_missing_or_unreadable_file(tmp_path):
     assert res.returncode == 2 and "not a T x 10 trajectory" in res.stderr
 
 
+def test_describe_of_an_empty_file_is_one_line_without_a_warning(tmp_path):
+    (tmp_path / "empty.txt").write_text("")
+    one_line_error(rprae("describe", str(tmp_path / "empty.txt")), r"empty.txt: holds no trajectory rows")
+
+
+def test_act_plot_without_matplotlib_says_so_before_acting(tmp_path):
+    code = (
+        "import sys; sys.modules['matplotlib'] = None\n"
+        "from rprae_rt import cli\n"
+        f"sys.exit(cli.main(['act', 'push red fast', '--plot', {str(tmp_path / 'a.png')!r}]))\n"
+    )
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    one_line_error(res, "--plot needs matplotlib: pip install matplotlib")
+    assert res.stdout == ""
+
+
+def test_act_json_is_valid_json(tmp_path):
+    import json
+
+    res = rprae("act", "push crimson fast", "--no-strict", "--json")
+    assert res.returncode == 0, res.stderr
+    assert json.loads(res.stdout)["words"] == ["push", "crimson", "fast"]
+
+
 def one_line_error(res: subprocess.CompletedProcess[str], message: str) -> None:
     assert res.returncode != 0 and "Traceback" not in res.stderr, res.stderr
     lines = res.stderr.strip().splitlines()

@@ -56,7 +56,7 @@ def test_a_spec_is_parsed_and_a_bad_item_named():
         neighbour_prior.parse("verb=0.75", "x")
     with pytest.raises(ManifestError, match=r"share must be in \[0, 1\], got 2.0"):
         neighbour_prior.parse("verb=2/0.1", "x")
-    with pytest.raises(ManifestError, match="temperature must be a finite number > 0, got 0.0"):
+    with pytest.raises(ManifestError, match="temperature must be a number > 0 finite in float32 .*, got float 0.0"):
         neighbour_prior.parse("verb=0.5/0", "x")
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
 
@@ -25,14 +26,14 @@ def g(word: str, group: str, part: str, *, in_table: bool = True) -> Grounding:
     [
         ("Push red fast!", ["push", "red", "fast"]),
         ("  please, PUSH the red cube... slowly?", ["please", "push", "the", "red", "cube", "slowly"]),
-        ("don't push 3 cubes", ["don't", "push", "cubes"]),
+        ("don't push 3 cubes", ["don't", "push", "3", "cubes"]),
         ("yellow-green  \t one", ["yellow-green", "one"]),
         ("", []),
-        ("!!! 42", []),
+        ("!!! 42", ["42"]),
         ("Ｐｕｓｈ red　ｆａｓｔ！", ["push", "red", "fast"]),  # full-width, as an IME types it
     ],
 )
-def test_words_are_lowercased_without_punctuation_or_digits(text, words):
+def test_words_are_lowercased_without_punctuation_and_a_number_is_a_word(text, words):
     assert reading.words(text) == words
 
 
@@ -55,12 +56,56 @@ def test_a_negated_command_is_refused_not_read_without_its_negation(text):
         reading.content(reading.words(text), reading.ignorable(nao.OBJECT_NOUNS), text)
 
 
+@pytest.mark.parametrize("text", ["dont push red fast", "you shouldnt pull yellow slowly", "push red not-fast"])
+def test_a_negation_written_without_its_apostrophe_or_in_a_compound_is_refused(text):
+    with pytest.raises(ValueError, match=r"is negated by '(dont|shouldnt|not-fast)'"):
+        reading.content(reading.words(text), reading.ignorable(nao.OBJECT_NOUNS), text)
+
+
+@pytest.mark.parametrize(
+    "text, word, kind",
+    [
+        ("push red less fast", "less", "a degree"),
+        ("push red rather fast", "rather", "a degree"),
+        ("push the red cube at least slowly", "least", "a degree"),
+        ("push everything except red", "everything", "a quantity or an order"),
+        ("slide yellow except fast", "except", "an exception or a contrast"),
+        ("if red push it fast", "if", "a condition or a sequence"),
+        ("push red fast twice", "twice", "a quantity or an order"),
+        ("push red fast 3 times", "3", "a quantity or an order"),
+        ("push both cubes fast", "both", "a quantity or an order"),
+        ("slide the red cube up slowly", "up", "a direction or a place"),
+        ("pull the left cube fast", "left", "a direction or a place"),
+    ],
+)
+def test_a_word_that_changes_what_a_command_asks_is_refused_by_name_never_dropped(text, word, kind):
+    with pytest.raises(ValueError, match=rf"{text!r} is refused: '{word}' \({kind}\) changes what it asks"):
+        reading.content(reading.words(text), reading.ignorable(nao.OBJECT_NOUNS), text)
+
+
+def test_what_changes_meaning_is_never_ignored_and_polite_filler_is():
+    changes = {w for ws in reading.CHANGES_MEANING.values() for w in ws}
+    assert not changes & FUNCTION_WORDS and not reading.NEGATIONS & FUNCTION_WORDS
+    assert reading.content(reading.words("could you please push the red one fast"), FUNCTION_WORDS, "")[0] == [
+        "push",
+        "red",
+        "fast",
+    ]
+
+
+def test_a_similarity_that_is_not_a_number_is_weak():
+    assert g("maroon", "red", "adjective", in_table=False).weak(0.4) is False
+    assert dataclasses.replace(g("maroon", "red", "adjective", in_table=False), similarity=float("nan")).weak(0.4)
+
+
 def test_no_word_of_a_synonym_group_is_a_function_word():
     from rprae_train.synonyms import WORDS
 
     thesaurus = [w for ws in THESAURUS.values() for w in ws]
     assert {"the", "a", "please", "one", "and"} <= FUNCTION_WORDS
     assert not FUNCTION_WORDS & {*WORDS, *thesaurus, *nao.OBJECT_NOUNS}
+    refused = reading.NEGATIONS.union(*reading.CHANGES_MEANING.values())
+    assert not refused & {*WORDS, *thesaurus, *nao.OBJECT_NOUNS}
 
 
 def test_each_part_of_speech_is_filled_by_its_word_whatever_the_order():

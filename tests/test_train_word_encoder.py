@@ -10,13 +10,19 @@ from rprae_train import embeddings, word_encoder
 from rprae_train.export import OPSET
 
 
+def load(folder, entry, dim: int) -> WordEncoder:
+    """The runtime's word encoder of the files `export` wrote into `folder`."""
+    files = (entry.graph, entry.tokenizer)
+    return WordEncoder(*((folder / name).read_bytes() for name in files), files, dim)
+
+
 @pytest.fixture(scope="module")
 def small(tmp_path_factory):
-    """A 340-word sentence-encoder table in 20 dimensions and its word encoder."""
+    """A 340-word sentence-encoder table in 20 dimensions, its word encoder, its cache and its folder."""
     cache, out = tmp_path_factory.mktemp("cache"), tmp_path_factory.mktemp("bundle")
     emb = embeddings.sentence_encoder(words=300, dim=20, cache=cache)
     entry = word_encoder.export(emb, out, OPSET)
-    return emb, WordEncoder(out / entry.graph, out / entry.tokenizer), cache
+    return emb, load(out, entry, 20), cache, (out, entry)
 
 
 def _cosines(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -24,7 +30,7 @@ def _cosines(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def test_the_encoder_gives_the_tables_vectors_within_int8_precision(small):
-    emb, encoder, _ = small
+    emb, encoder, *_ = small
     words = list(emb.vectors.index_to_key)
     cos = _cosines(encoder(words), emb.table(words))
     assert encoder(words).shape == (len(words), 20)
@@ -32,21 +38,21 @@ def test_the_encoder_gives_the_tables_vectors_within_int8_precision(small):
 
 
 def test_a_word_outside_the_table_gets_a_vector(small):
-    emb, encoder, _ = small
+    emb, encoder, *_ = small
     for w in ("unhurriedly", "ochre", "dawdle", "a" * 5000):  # the last is cut to the model's 128 tokens
         assert w not in emb
         assert np.isfinite(encoder([w])).all()
 
 
 def test_a_words_vector_does_not_depend_on_the_words_beside_it(small):
-    _, encoder, _ = small
+    _, encoder, _, files = small
     together = encoder(["push", "unhurriedly", "sedately"])
-    fresh = [WordEncoder(encoder.graph, encoder.tokenizer)([w]) for w in ("push", "unhurriedly", "sedately")]
+    fresh = [load(*files, 20)([w]) for w in ("push", "unhurriedly", "sedately")]
     np.testing.assert_array_equal(together, np.concatenate(fresh))
 
 
 def test_the_pca_is_kept_beside_the_table_and_recomputed_the_same_when_missing(small):
-    emb, _, cache = small
+    emb, _, cache, _ = small
     kept = emb.projection()
     (cache / "minilm-l6-v2-300-20.pca.npz").unlink()
     again = embeddings.sentence_encoder(words=300, dim=20, cache=cache).projection()
@@ -62,7 +68,7 @@ def test_fixed_tables_have_no_encoder():
 def test_the_full_384_dimensional_table_has_an_encoder_too(tmp_path):
     emb = embeddings.sentence_encoder(words=100, cache=tmp_path)
     entry = word_encoder.export(emb, tmp_path, OPSET)
-    encoder = WordEncoder(tmp_path / entry.graph, tmp_path / entry.tokenizer)
+    encoder = load(tmp_path, entry, 384)
     words = list(emb.vectors.index_to_key)
     got = encoder(words)
     assert got.shape == (len(words), 384)

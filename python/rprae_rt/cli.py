@@ -7,6 +7,7 @@ import dataclasses
 import os
 import sys
 import time
+import warnings
 from importlib.metadata import entry_points
 from typing import Any
 
@@ -67,7 +68,7 @@ def _act(args: argparse.Namespace) -> int:
     from rprae_rt.default import act
 
     if args.plot:
-        _check_plot_path(args.plot)
+        _check_plot(args.plot)
     action = act(args.text, scene=args.scene, bundle=args.bundle, strict=not args.no_strict)
     moves = _arm_motion(action.joints)
     if args.json:
@@ -81,7 +82,8 @@ def _act(args: argparse.Namespace) -> int:
                     "steps": action.steps,
                     "arm_motion": moves,
                     "joints": action.joints.tolist(),
-                }
+                },
+                allow_nan=False,
             )
         )
     else:
@@ -110,7 +112,12 @@ def _arm_motion(joints: np.ndarray) -> dict[str, float]:
     return {arm: float(change[columns].max()) for arm, columns in ARM_COLUMNS.items()}
 
 
-def _check_plot_path(path: str) -> None:
+def _check_plot(path: str) -> None:
+    """Before anything runs: --plot can write `path`."""
+    try:
+        import matplotlib  # noqa: F401
+    except ModuleNotFoundError:
+        raise ValueError("--plot needs matplotlib: pip install matplotlib") from None
     if os.path.isdir(path):
         raise ValueError(
             f"--plot {path} is a folder; give the PNG file to write, e.g. {os.path.join(path, 'action.png')}"
@@ -123,13 +130,11 @@ def _check_plot_path(path: str) -> None:
 
 
 def _plot(joints: np.ndarray, title: str, path: str) -> None:
-    try:
-        import matplotlib
+    import matplotlib
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ModuleNotFoundError:
-        raise ValueError("--plot needs matplotlib: pip install matplotlib") from None
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.5), sharey=True)
     for ax, (side, cols) in zip(axes, (("left arm", range(5)), ("right arm", range(5, 10)))):
         for c in cols:
@@ -225,9 +230,13 @@ def _describe(args: argparse.Namespace) -> int:
     if not os.path.isfile(args.file):
         raise FileNotFoundError(f"no trajectory file: {args.file}")
     try:
-        joints = np.load(args.file) if args.file.endswith(".npy") else np.loadtxt(args.file, ndmin=2)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # numpy warns of a file without rows; the check below says so
+            joints = np.load(args.file) if args.file.endswith(".npy") else np.loadtxt(args.file, ndmin=2)
     except (OSError, ValueError) as e:
         raise ValueError(f"{args.file}: not a T x 10 trajectory (text matrix or .npy): {e}") from None
+    if joints.size == 0:
+        raise ValueError(f"{args.file}: holds no trajectory rows (a T x 10 text matrix or .npy is needed)")
     print(describe(joints, scene=args.scene, bundle=args.bundle))
     return 0
 

@@ -6,13 +6,17 @@ with a message that names the field; `to_dict` is what export writes.
 
 from __future__ import annotations
 
-import math
+import difflib
 import re
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
 FORMAT_VERSION = 2
 N_JOINTS = 10  # NAO: both arms' joint angles, also the length of an image feature vector
+NORMALIZED_BOUND = 1.0  # |joint| in normalized units: the action decoder's tanh range
+MAX_STEPS = 10_000  # a longest action: 200 s at the NAO data's 4 steps a second (its actions have 50)
+FLOAT32_MAX = 3.4028234663852886e38  # the runtime computes in float32: a larger value would be inf there
+FLOAT32_TINY = 1.1754943508222875e-38  # the smallest normal float32: a smaller divisor would make inf
 _SHA256 = re.compile(r"[0-9a-f]{64}")
 _OPTIONAL = (
     "object_nouns",
@@ -40,6 +44,7 @@ class WordEncoder:
     def from_dict(cls, d: Any, files: dict[str, str]) -> WordEncoder:
         if not isinstance(d, dict):
             raise ManifestError(f"word_encoder must be a JSON object or null, got {_short(d)}")
+        _known_keys(d, cls.__dataclass_fields__, "word_encoder")
         missing = [k for k in cls.__dataclass_fields__ if k not in d]
         if missing:
             raise ManifestError(f"word_encoder: missing {', '.join(missing)}")
@@ -94,8 +99,11 @@ class NeighbourPrior:
             share, temperature = draw["share"], draw["temperature"]
             if not _number(share) or not 0.0 <= share <= 1.0:
                 raise ManifestError(f"{name}.share must be in [0, 1], got {share!r}")
-            if not _number(temperature) or not 0.0 < temperature < math.inf:
-                raise ManifestError(f"{name}.temperature must be a finite number > 0, got {temperature!r}")
+            if not _float32(temperature) or not temperature >= FLOAT32_TINY:
+                raise ManifestError(
+                    f"{name}.temperature must be a number > 0 finite in float32 (>= {FLOAT32_TINY:.4g}), "
+                    f"got {_short(temperature)}"
+                )
             parts[_string(part, "neighbour_prior part")] = Draw(float(share), float(temperature))
         return cls(parts, _string(d["chosen_on"], "neighbour_prior.chosen_on"))
 
@@ -148,6 +156,7 @@ class Manifest:
             raise ManifestError(
                 f"unknown bundle format version {version!r}; this rprae_rt reads version {FORMAT_VERSION}"
             )
+        _known_keys(d, cls.__dataclass_fields__, "the manifest")
         missing = [k for k in cls.__dataclass_fields__ if k not in d and k not in _OPTIONAL]
         if missing:
             raise ManifestError(f"missing {', '.join(missing)}")
@@ -164,7 +173,7 @@ class Manifest:
             groups=_mapping(d, "groups", _string, _string),
             parts_of_speech=_mapping(d, "parts_of_speech", _string, lambda v, n: _strings({n: v}, n, unique=True)),
             colors=_strings(d, "colors", unique=True),
-            max_steps=_int(d, "max_steps", 2),
+            max_steps=_int(d, "max_steps", 2, MAX_STEPS),
             stop_threshold=_probability(d, "stop_threshold"),
             scenes=_mapping(d, "scenes", _string, lambda v, n: _floats({n: v}, n, N_JOINTS)),
             initial_posture=_floats(d, "initial_posture", N_JOINTS),
@@ -211,17 +220,41 @@ class Manifest:
             raise ManifestError("files must not list manifest.json itself")
         if not self.embedding_dim:
             raise ManifestError("bos_eos is empty: the embedding dimension must be at least 1")
+        out = next((k for k, x in enumerate(self.initial_posture) if abs(x) > NORMALIZED_BOUND), None)
+        if out is not None:
+            raise ManifestError(
+                f"initial_posture[{out}] is {self.initial_posture[out]!r}: joints are in normalized units, within "
+                f"[-{NORMALIZED_BOUND:g}, {NORMALIZED_BOUND:g}]"
+            )
 
 
 def _number(v: Any) -> bool:
     return not isinstance(v, bool) and isinstance(v, (int, float))
 
 
-def _int(d: dict[str, Any], name: str, minimum: int) -> int:
+def _known_keys(d: dict[str, Any], known: Any, name: str) -> None:
+    """ManifestError for a key `known` lacks: a misspelt field would otherwise be dropped with what it says."""
+    for key in d:
+        if key not in known:
+            close = difflib.get_close_matches(str(key), list(known), n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise ManifestError(f"{name} has an unknown field {str(key)[:60]!r}{hint}")
+
+
+def _int(d: dict[str, Any], name: str, minimum: int, maximum: int | None = None) -> int:
     v = d[name]
-    if isinstance(v, bool) or not isinstance(v, int) or v < minimum:
-        raise ManifestError(f"{name} must be an integer >= {minimum}, got {v!r}")
+    if isinstance(v, bool) or not isinstance(v, int) or v < minimum or (maximum is not None and v > maximum):
+        within = f">= {minimum}" if maximum is None else f"in [{minimum}, {maximum}]"
+        raise ManifestError(f"{name} must be an integer {within}, got {_short(v)}")
     return v
+
+
+def _float32(x: Any) -> bool:
+    """A JSON number that stays finite as float32, as the runtime computes."""
+    try:
+        return _number(x) and abs(float(x)) <= FLOAT32_MAX
+    except OverflowError:  # an integer beyond any float
+        return False
 
 
 def _probability(d: dict[str, Any], name: str) -> float:
@@ -254,8 +287,8 @@ def _floats(d: dict[str, Any], name: str, length: int | None = None) -> list[flo
         want = f"{length} numbers" if length is not None else "a list of numbers"
         raise ManifestError(f"{name} must be {want}, got {_short(v)}")
     for k, x in enumerate(v):
-        if not _number(x) or not math.isfinite(x):
-            raise ManifestError(f"{name}[{k}] must be a finite number, got {x!r}")
+        if not _float32(x):
+            raise ManifestError(f"{name}[{k}] must be a number finite in float32 (|x| <= {FLOAT32_MAX:.4g}), got {x!r}")
     return [float(x) for x in v]
 
 
@@ -286,5 +319,8 @@ def _subset(items: list[str], allowed: set[str], name: str, of: str) -> None:
 
 
 def _short(v: Any) -> str:
-    text = repr(v)
+    try:
+        text = repr(v)
+    except ValueError:  # an integer of more digits than Python converts to text
+        return f"an integer of about {int(v.bit_length() * 0.30103)} digits"
     return f"{type(v).__name__} {text[:60]}{'...' if len(text) > 60 else ''}"

@@ -1,29 +1,42 @@
 """A loaded bundle: `act` turns a command into a trajectory, `describe` a trajectory into words.
 
-onnxruntime sessions are created once per model with explicit options and
-reused; `act` and `describe` are safe to call from several threads.
+onnxruntime sessions are created once per model, from the bytes that were
+checked, with explicit options, and reused; every graph is run once at load on
+the bundle's own inputs and every output checked (rprae_rt.graphs). The action
+decoder runs natively where it can (rprae_rt.action_decoder), and a word's
+vectors and grounding are computed once. `act` and `describe` are safe to call
+from several threads.
 """
 
 from __future__ import annotations
 
 import os
 import threading
+from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
-from rprae_rt import _arrays, neighbour_prior, reading, separation
+from rprae_rt import _arrays, _native, action_decoder, graphs, neighbour_prior, reading, separation
 from rprae_rt._arrays import unit_rows
 from rprae_rt.bundle import GRAPHS, Bundle, read
-from rprae_rt.manifest import N_JOINTS, NeighbourPrior
+from rprae_rt.manifest import N_JOINTS, NORMALIZED_BOUND, NeighbourPrior
 from rprae_rt.reading import Grounding
 from rprae_rt.word_encoder import WordEncoder
 
 Scene = tuple[str, str] | Any
 
-NORMALIZED_BOUND = 1.0  # |joint| in normalized units: the action decoder's tanh range
+ROUNDING = 1e-6  # how far float32 arithmetic may take a graph's tanh or probability past its range
+KNOWN_WORDS = 4096  # words whose vectors and grounding a model keeps
+NATIVE_TOLERANCE = 1e-4  # |native - graph| of one decode beyond which the graph is run instead (1e-5 measured)
+
+
+class _Word(NamedTuple):
+    pretrained: np.ndarray  # (E,) the table's or the word encoder's vector
+    embedded: np.ndarray  # (E,) after the retrofit layer
+    grounding: Grounding
 
 
 @dataclass(frozen=True)
@@ -44,21 +57,26 @@ class Model:
 
         self.bundle = bundle
         self.manifest = m = bundle.manifest
+        self._threads = _arrays.integer(threads, "threads", 1)
         options = ort.SessionOptions()
-        options.intra_op_num_threads = threads
+        options.intra_op_num_threads = self._threads
         options.inter_op_num_threads = 1
-        self._sessions = {
-            g: ort.InferenceSession(str(bundle.file(g)), options, providers=["CPUExecutionProvider"]) for g in GRAPHS
-        }
+        data = {g: bundle.verified(g) for g in GRAPHS}
+        self._graphs = {g: graphs.Graph(data[g], g, options, graphs.PORTS[g]) for g in GRAPHS}
         self._vectors = bundle.embeddings
         self._index = {w: i for i, w in enumerate(m.words)}
-        self._threads = threads
         self._encoder: WordEncoder | None = None  # loaded on the first word outside the table (23 MB)
         self._encoder_lock = threading.Lock()
         self._bos = np.asarray(m.bos_eos, np.float32)
+        self._bos_embedded = self._retrofit(self._bos[None])[0]
         self._tokens = list(m.tokens)
         self._scenes = {_scene_key(k): np.asarray(v, np.float32) for k, v in m.scenes.items()}
         self._start = np.asarray(m.initial_posture, np.float32)
+        self._known: OrderedDict[str, _Word] = OrderedDict()  # words read before (a word reads the same each time)
+        self._known_lock = threading.Lock()
+        self._z_dim = 0  # the latent's, which _probe reads off the description encoder
+        self._native: _native.ActionDecoder | None = None  # the action decoder run natively, where it can be
+        self._probe(data["action_decoder.onnx"])
         self._trained = list(m.trained_words)
         self._trained_set = frozenset(self._trained)
         self._slots = list(m.parts_of_speech)
@@ -75,13 +93,31 @@ class Model:
         self._centre = trained.mean(axis=0)  # the direction every retrofitted word shares
         self._trained_unit = unit_rows(trained - self._centre)
 
+    def _probe(self, decoder: bytes) -> None:
+        """Run each graph once on the bundle's own inputs and check what comes back against the manifest, so
+        that a graph that does not fit it is named here; then decode natively where the native decoder reads
+        the action decoder graph's weights and gives what the graph gives."""
+        m = self.manifest
+        bos = np.broadcast_to(self._bos_embedded, (1, m.words_per_command + 2, len(self._bos)))
+        z = self._run("description_encoder.onnx", words=np.ascontiguousarray(bos))[0]
+        if z.ndim != 2 or z.shape[0] != 1 or z.shape[1] < 1:
+            raise ValueError(f"description_encoder.onnx: its output 'z' has shape {z.shape} where (1, Z) is needed")
+        self._z_dim = int(z.shape[1])
+        start, image = self._start[None], next(iter(self._scenes.values()))[None]
+        by_graph = self._decode(z, image, start)[0]
+        self.describe_batch([np.repeat(start, 2, axis=0)], image)
+        self._native = action_decoder.from_graph(decoder, self._z_dim)
+        if self._native is not None:
+            natively = self._decode(z, image, start)[0]
+            if natively.shape != by_graph.shape or np.abs(natively - by_graph).max() > NATIVE_TOLERANCE:
+                self._native = None
+
     @property
     def scenes(self) -> list[tuple[str, str]]:
         return list(self._scenes)
 
     def _run(self, graph: str, **feeds: np.ndarray) -> list[np.ndarray]:
-        out: list[np.ndarray] = self._sessions[graph].run(None, feeds)
-        return out
+        return self._graphs[graph].run(**feeds)
 
     def _embed(self, words: Sequence[str]) -> np.ndarray:
         """Pre-trained vectors (len(words), E): the table's, or the word encoder's for the words it lacks."""
@@ -96,6 +132,23 @@ class Model:
         if outside:
             out[outside] = self.word_encoder()([words[k] for k in outside])
         return out
+
+    def _words(self, words: Sequence[str]) -> list[_Word]:
+        """Each word's vectors and grounding, computed once for up to KNOWN_WORDS words (the latest used)."""
+        with self._known_lock:
+            found = {w: self._known[w] for w in words if w in self._known}
+            for w in found:
+                self._known.move_to_end(w)
+        new = [w for w in dict.fromkeys(words) if w not in found]
+        if new:
+            pretrained = self._embed(new)
+            embedded = self._retrofit(pretrained)
+            found.update(zip(new, map(_Word, pretrained, embedded, self._ground(new, embedded))))
+            with self._known_lock:
+                self._known.update((w, found[w]) for w in new)
+                while len(self._known) > KNOWN_WORDS:
+                    self._known.popitem(last=False)
+        return [found[w] for w in words]
 
     def _drawn(self, vectors: np.ndarray, words: Sequence[str], parts: Sequence[str]) -> tuple[np.ndarray, list[int]]:
         """Pre-trained vectors (N, E) of `words` (each of part of speech `parts[i]`) with the untrained ones drawn
@@ -117,11 +170,19 @@ class Model:
             raise ValueError(f"{self.bundle.path} has no word encoder: it embeds only the words of its table")
         with self._encoder_lock:
             if self._encoder is None:
-                self._encoder = WordEncoder(self.bundle.file(we.graph), self.bundle.file(we.tokenizer), self._threads)
+                b = self.bundle
+                self._encoder = WordEncoder(
+                    b.verified(we.graph),
+                    b.verified(we.tokenizer),
+                    (we.graph, we.tokenizer),
+                    len(self._bos),
+                    self._threads,
+                )
             return self._encoder
 
     def _retrofit(self, vectors: np.ndarray) -> np.ndarray:
-        return self._run("retrofit.onnx", vectors=vectors.astype(np.float32))[0]
+        out = self._run("retrofit.onnx", vectors=vectors.astype(np.float32))[0]
+        return graphs.shape("retrofit.onnx", "embedded", out, vectors.shape)
 
     def _image(self, scene: Scene) -> np.ndarray:
         if isinstance(scene, tuple) and scene and all(isinstance(c, str) for c in scene):
@@ -159,9 +220,7 @@ class Model:
         """How each word of `text` that carries meaning reads (its group, nearest trained word after
         retrofitting, similarity), in the order given; nothing is checked beyond the vocabulary."""
         words, _ = self._read(text)
-        if not words:
-            return ()
-        return self._ground(words, self._retrofit(self._embed(words)))
+        return tuple(w.grounding for w in self._words(words))
 
     def pretrained_nearest(self, text: str) -> tuple[str, ...]:
         """Each word of `text` that carries meaning -> its nearest trained word in the pre-trained space
@@ -235,10 +294,8 @@ class Model:
         scene = _colors(scene)
         image = self._image(scene)
         words, ignored = self._read(text, command=True)
-        pretrained = np.concatenate([self._bos[None], self._embed(words)])
-        embedded = self._retrofit(pretrained)  # row by row
-        grounding = self._ground(words, embedded[1:])
-        roles = reading.assign(grounding, self._slots, text)
+        read = dict(zip(words, self._words(words)))
+        roles = reading.assign([read[w].grounding for w in words], self._slots, text)
         if strict and self.manifest.refusal is not None:
             reading.refuse_weak(roles, self.manifest.refusal.threshold, text)
         if isinstance(scene, tuple) and isinstance(scene[0], str):
@@ -247,12 +304,12 @@ class Model:
                 raise ValueError(
                     f"{color.word!r} reads as {color.group}, which is not in the scene ({scene[0]}, {scene[1]})"
                 )
-        row = {g.word: 1 + k for k, g in enumerate(grounding)}  # one word, one vector: a repeat has the same row
-        rows = [0, *[row[g.word] for g in roles]]
         acted = tuple(g.word for g in roles)
         # the prior acts on the words as read: their grounding and refusal are of the undrawn vectors
-        vectors, drawn = self._drawn(pretrained[rows[1:]], acted, [g.part_of_speech for g in roles])
-        sequence = self._retrofit(np.concatenate([self._bos[None], vectors])) if drawn else embedded[rows]
+        pretrained = np.stack([read[w].pretrained for w in acted])
+        vectors, drawn = self._drawn(pretrained, acted, [g.part_of_speech for g in roles])
+        embedded = self._retrofit(vectors) if drawn else np.stack([read[w].embedded for w in acted])
+        sequence = np.concatenate([self._bos_embedded[None], embedded])
         joints = self._generate(sequence[None], image[None], self._start[None])[0]
         return Action(joints, len(joints), acted, roles, tuple(ignored), tuple(acted[k] for k in drawn))
 
@@ -272,13 +329,24 @@ class Model:
     def _generate(self, embedded: np.ndarray, images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
         """Retrofitted <BOS> w1 w2 w3 (B, 4, E) -> trajectories cut at the first stop."""
         sequence = np.concatenate([embedded, embedded[:, :1]], axis=1)  # <EOS> is the BOS vector
-        return self._decode(self._run("description_encoder.onnx", words=sequence)[0], images, starts)
+        z = self._run("description_encoder.onnx", words=sequence)[0]
+        graphs.shape("description_encoder.onnx", "z", z, (len(sequence), self._z_dim))
+        return self._decode(z, images, starts)
 
     def _decode(self, z: np.ndarray, images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
         """Latents (B, Z) -> trajectories from the initial postures, cut at the first stop."""
+        m = self.manifest
+        if self._native is not None:
+            decoded = [self._native.decode(*row, m.max_steps, m.stop_threshold) for row in zip(z, starts, images)]
+            for joints, stop in decoded:
+                _check_action("the native action decoder", joints, stop)
+            return [joints for joints, _ in decoded]
         joints, stop = self._run("action_decoder.onnx", z=z, start=starts, image=images)
-        threshold = self.manifest.stop_threshold
-        return [j[: _length(s, threshold)].astype(np.float32) for j, s in zip(joints, stop)]
+        steps = (len(z), m.max_steps)
+        graphs.shape("action_decoder.onnx", "joints", joints, (*steps, N_JOINTS))
+        graphs.shape("action_decoder.onnx", "stop", stop, steps)
+        _check_action("action_decoder.onnx", joints, stop)
+        return [j[: _length(s, m.stop_threshold)].astype(np.float32) for j, s in zip(joints, stop)]
 
     @property
     def max_describe_steps(self) -> int:
@@ -311,6 +379,14 @@ class Model:
         if not trajectories:
             return []
         tokens = self._run("description_decoder.onnx", z=self._encode_actions(trajectories, images))[0]
+        graphs.shape(
+            "description_decoder.onnx", "tokens", tokens, (len(trajectories), self.manifest.words_per_command + 1)
+        )
+        if tokens.size and not 0 <= tokens.min() <= tokens.max() < len(self._tokens):
+            raise ValueError(
+                f"description_decoder.onnx: gave token {int(tokens.min() if tokens.min() < 0 else tokens.max())}, "
+                f"outside the bundle's {len(self._tokens)} tokens: the graph is broken"
+            )
         return [tuple(self._tokens[int(t)] for t in row) for row in tokens]
 
     def reenact_batch(self, trajectories: Sequence[np.ndarray], images: np.ndarray) -> list[np.ndarray]:
@@ -324,10 +400,8 @@ class Model:
 
     def _encode_actions(self, trajectories: Sequence[np.ndarray], images: np.ndarray) -> np.ndarray:
         padded, lengths = _arrays.pad(trajectories)
-        z: np.ndarray = self._run(
-            "action_encoder.onnx", joints=padded, image=np.asarray(images, np.float32), lengths=lengths
-        )[0]
-        return z
+        z = self._run("action_encoder.onnx", joints=padded, image=np.asarray(images, np.float32), lengths=lengths)[0]
+        return graphs.shape("action_encoder.onnx", "z", z, (len(trajectories), self._z_dim))
 
 
 def _colors(scene: Scene) -> Scene:
@@ -358,6 +432,15 @@ def _check_normalized(traj: np.ndarray) -> None:
             f"joints must be in the model's normalized units, within [-{NORMALIZED_BOUND:g}, {NORMALIZED_BOUND:g}] "
             f"(the recordings lie within 0.8), got {value:g} at row {row}, joint {joint}: map robot angles with "
             "rprae_rt.trajectory.normalize(traj, lo, hi) first"
+        )
+
+
+def _check_action(decoder: str, joints: np.ndarray, stop: np.ndarray) -> None:
+    bound = NORMALIZED_BOUND + ROUNDING  # tanh in float32 may round past its range
+    if np.abs(joints).max(initial=0.0) > bound or np.abs(stop - 0.5).max(initial=0.0) > 0.5 + ROUNDING:
+        raise ValueError(
+            f"{decoder}: its joints leave the normalized range [-1, 1] or its stop probabilities [0, 1]: the "
+            "graph is broken"
         )
 
 

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import NoReturn
 
-_WORD = re.compile(r"[^\W\d_]+(?:['’-][^\W\d_]+)*")
+_WORD = re.compile(r"[^\W\d_]+(?:['’-][^\W\d_]+)*|\d+")
 
 
 def _function_words() -> frozenset[str]:
@@ -31,8 +31,30 @@ def _function_words() -> frozenset[str]:
 
 
 # Not ignored with the other function words: "do not push red fast" must not push.
-NEGATIONS = frozenset({"not", "no", "never", "nor", "neither", "none", "nothing", "cannot", "without"})
-FUNCTION_WORDS = _function_words() - NEGATIONS
+NEGATIONS = frozenset(
+    {"not", "no", "never", "nor", "neither", "none", "nothing", "nobody", "noone", "nowhere", "cannot", "without"}
+    | {"dont", "doesnt", "didnt", "isnt", "arent", "wasnt", "werent", "hasnt", "havent", "hadnt", "wont"}
+    | {"wouldnt", "shouldnt", "couldnt", "cant", "mustnt", "neednt", "aint", "shant", "mightnt"}
+)
+# Words that change what a command asks in a way no bundle acts on: "push red less fast" is not "push red fast",
+# so a command with one is refused, naming it, and never read without it. Digits are a quantity.
+CHANGES_MEANING = {
+    "a degree": frozenset({"less", "least", "rather", "hardly", "barely", "scarcely", "slightly", "somewhat"})
+    | frozenset({"almost", "nearly", "fairly", "half"}),
+    "an exception or a contrast": frozenset({"except", "but", "instead", "unless", "otherwise", "besides", "than"})
+    | frozenset({"although", "though", "however", "nevertheless", "whereas", "yet", "else", "other", "others"}),
+    "a condition or a sequence": frozenset({"if", "when", "whenever", "while", "until", "before", "after", "then"})
+    | frozenset({"afterwards", "beforehand", "thereafter", "once", "meanwhile"}),
+    "a quantity or an order": frozenset({"all", "both", "each", "every", "either", "several", "many", "few"})
+    | frozenset({"twice", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "eleven"})
+    | frozenset({"twelve", "fifteen", "twenty", "forty", "fifty", "sixty", "hundred", "first", "third", "last"})
+    | frozenset({"former", "latter", "everything", "everyone"}),
+    "a direction or a place": frozenset({"up", "down", "back", "over", "under", "above", "below", "behind", "off"})
+    | frozenset({"across", "around", "beyond", "between", "out", "away", "top", "bottom", "front", "side", "left"})
+    | frozenset({"right", "through", "along", "forward", "forwards", "backward", "backwards", "sideways"}),
+}
+_MEANING = {w: kind for kind, ws in CHANGES_MEANING.items() for w in ws}
+FUNCTION_WORDS = _function_words() - NEGATIONS - frozenset(_MEANING)
 MAX_CHARACTERS = 1000  # a spoken command is a sentence; a longer text is refused before it is read
 MAX_LISTED = 8  # words whose reading an error lists
 
@@ -52,8 +74,8 @@ class Grounding:
     assigned: bool = False  # its part of speech is the one the command's other words leave it, not its nearest's
 
     def weak(self, threshold: float) -> bool:
-        """Grounded too weakly to act on: outside the synonym table and below `threshold`."""
-        return not self.in_table and self.similarity < threshold
+        """Grounded too weakly to act on: outside the synonym table and not at `threshold` (NaN is weak)."""
+        return not self.in_table and not self.similarity >= threshold
 
     def as_part(self, part: str) -> Grounding | None:
         """The word read as `part` (its nearest trained word of that part), or None when by_part lacks it."""
@@ -79,7 +101,7 @@ class Grounding:
 
 
 def words(text: str) -> list[str]:
-    """`text` lowercased and split into words; punctuation, digits and symbols are dropped.
+    """`text` lowercased and split into words (a run of digits is one); punctuation and symbols are dropped.
 
     NFKC first, so that full-width or compatibility letters (an IME's "Ｐｕｓｈ") are the ASCII words they show."""
     return _WORD.findall(unicodedata.normalize("NFKC", text).lower())
@@ -98,12 +120,20 @@ def ignorable(object_nouns: Iterable[str]) -> frozenset[str]:
 
 def content(tokens: Iterable[str], ignore: frozenset[str], text: str) -> tuple[list[str], list[str]]:
     """`tokens` of `text` -> (the words that carry the command, those in `ignore` (see `ignorable`));
-    ValueError for a negated command, which no reading may turn into an action."""
+    ValueError for a negated command, which no reading may turn into an action, and for a word that changes
+    what the command asks (CHANGES_MEANING), which no reading may drop."""
     kept: list[str] = []
     ignored: list[str] = []
     for w in tokens:
-        if w in NEGATIONS or w.endswith(("n't", "n’t")):
-            raise ValueError(f"{text!r} is negated by {w!r}: a negated command is refused, not acted on")
+        for part in re.split("[-'’]", w) if not w.isdigit() else [w]:
+            if part in NEGATIONS or w.endswith(("n't", "n’t")):
+                raise ValueError(f"{text!r} is negated by {w!r}: a negated command is refused, not acted on")
+            kind = "a quantity or an order" if part.isdigit() else _MEANING.get(part)
+            if kind is not None:
+                raise ValueError(
+                    f"{text!r} is refused: {w!r} ({kind}) changes what it asks, and the bundle acts only on "
+                    "commands it can read whole"
+                )
         (ignored if w in ignore else kept).append(w)
     return kept, ignored
 

@@ -1,8 +1,8 @@
 """A bundle's word encoder: any word -> the vector the bundle's table would give it (torch-free).
 
 The graph and tokenizer are written by export (rprae_train.word_encoder); the
-tokenizer is run by the ``tokenizers`` package. A word costs one run of the
-graph (1-2 ms), and its vector is remembered (up to `CACHE` words).
+tokenizer is run by the ``tokenizers`` package, 0.x or 1.x. A word costs one
+run of the graph (1-2 ms), and its vector is remembered (up to `CACHE` words).
 """
 
 from __future__ import annotations
@@ -10,30 +10,32 @@ from __future__ import annotations
 import threading
 from collections import OrderedDict
 from collections.abc import Sequence
-from pathlib import Path
+from typing import Any
 
 import numpy as np
+
+from rprae_rt import graphs
 
 CACHE = 4096
 
 
 class WordEncoder:
-    def __init__(self, graph: Path, tokenizer: Path, threads: int = 1) -> None:
-        import onnxruntime as ort
-        from tokenizers import Tokenizer
+    """`graph` and `tokenizer` are the bytes of the bundle's files of those names (as checked against its
+    manifest); `dim` the embedding dimension the vectors must have."""
 
-        self.graph, self.tokenizer = graph, tokenizer
-        try:
-            self._tokenizer = Tokenizer.from_file(str(tokenizer))
-        except Exception as e:  # tokenizers raises its own Exception type for a malformed file
-            raise ValueError(f"{tokenizer}: not a tokenizers tokenizer.json ({e})") from None
-        self._tokenizer.no_padding()
+    def __init__(self, graph: bytes, tokenizer: bytes, names: tuple[str, str], dim: int, threads: int = 1) -> None:
+        import onnxruntime as ort
+
+        self.graph, self.tokenizer = names
+        self._tokenizer = _tokenizer(tokenizer, self.tokenizer)
         options = ort.SessionOptions()
         options.intra_op_num_threads = threads
         options.inter_op_num_threads = 1
-        self._session = ort.InferenceSession(str(graph), options, providers=["CPUExecutionProvider"])
+        self._graph = graphs.Graph(graph, self.graph, options, graphs.PORTS["word_encoder.onnx"])
+        self.dim = dim
         self._cache: OrderedDict[str, np.ndarray] = OrderedDict()
         self._lock = threading.Lock()
+        self._probe()
 
     def __call__(self, words: Sequence[str]) -> np.ndarray:
         """`words` -> (len(words), E) float32 vectors."""
@@ -51,9 +53,38 @@ class WordEncoder:
     def _encode(self, words: list[str]) -> np.ndarray:
         # One word per run: the int8 graph quantizes its activations per run, so a batch would make
         # a word's vector depend on the words beside it (and on their padding).
-        return np.concatenate([self._encode_one(w) for w in words])
+        return np.concatenate([self._run(self._tokenizer.encode(w).ids, repr(w)) for w in words])
 
-    def _encode_one(self, word: str) -> np.ndarray:
-        ids = np.asarray([self._tokenizer.encode(word).ids], np.int64)
-        vectors: np.ndarray = self._session.run(None, {"input_ids": ids, "attention_mask": np.ones_like(ids)})[0]
+    def _run(self, ids: list[int], what: str) -> np.ndarray:
+        feed = np.asarray([ids], np.int64)
+        vectors = self._graph.run(input_ids=feed, attention_mask=np.ones_like(feed))[0]
+        if vectors.shape != (1, self.dim):
+            raise ValueError(
+                f"{self.graph}: embeds {what} as shape {vectors.shape}; the bundle's vectors are (1, {self.dim})"
+            )
         return vectors.astype(np.float32)
+
+    def _probe(self) -> None:
+        """The vectors have the table's dimension, and every id the tokenizer can give is one the graph embeds."""
+        self._run(self._tokenizer.encode("the").ids, repr("the"))
+        last = self._tokenizer.get_vocab_size() - 1
+        try:
+            self._run([last], f"{self.tokenizer}'s last token id {last}")
+        except ValueError as e:
+            raise ValueError(f"{self.graph} does not fit {self.tokenizer}: {e}") from None
+
+
+def _tokenizer(data: bytes, name: str) -> Any:
+    """An object whose `encode(word).ids` are the word's token ids, without padding: tokenizers 0.x encodes with
+    the Tokenizer itself, 1.x with the CompiledTokenizer it compiles to."""
+    from tokenizers import Tokenizer
+
+    try:
+        tokenizer: Any = Tokenizer.from_str(data.decode("utf-8"))
+        if hasattr(tokenizer, "compile"):
+            tokenizer.padding = None
+            return tokenizer.compile()
+        tokenizer.no_padding()
+        return tokenizer
+    except Exception as e:  # tokenizers raises its own Exception type for a malformed file
+        raise ValueError(f"{name}: not a tokenizers tokenizer.json ({graphs.first_line(e)})") from None
