@@ -1,13 +1,18 @@
-"""Milliseconds per training iteration for each preset, and where the time goes, on the real NAO data.
+"""Milliseconds per training iteration of each kind, today's trainer against the one before, and the minutes a
+run of the recipe costs, on the real NAO data, one thread.
 
-    python benches/bench_train.py [--data PATH] [--presets tiny,cpu,paper] [--threads 1,2]
-    python benches/bench_train.py --quick        # tiny preset, a few iterations (run by the tests)
+    python benches/bench_train.py [--data PATH] [--preset cpu-refit-arm] [--embeddings minilm-l6-v2]
+                                  [--iterations 30] [--no-compile]
+    python benches/bench_train.py --quick        # tiny preset, GloVe, a few iterations (run by the tests)
 
-Each preset trains rPRAE on fold 1 with GloVe 6B 50d: the median time of an
-autoencoder iteration and of a retrofit iteration of Algorithm 1, their mean
-weighted by the schedule, and one profiled autoencoder iteration split into
-the parts labelled in rprae_train (batch, the three forward parts, backward,
-optimizer). A fold's time is extrapolated from the mean.
+Two trainers of the same run (rPRAE, fold 1, seed 0) in one process: "before" recomputes the frozen action
+encoder's z every iteration, runs the action decoder eager and Adam one tensor at a time, as the trainer did
+before; "after" keeps the frozen z (Trainer.keep_frozen), compiles the decoder (Trainer.compile_decoder, unless
+--no-compile) and runs Adam's multi-tensor path. Iterations of each kind (an autoencoder and a retrofit
+iteration of Algorithm 1, a decoder refit iteration) alternate between the two, so that both see the same
+machine; the medians give each kind's cost, and the kinds' counts in the recipe a run's minutes (the
+compile's first call, timed apart, added once). Then one profiled autoencoder iteration of "after", split
+into the parts labelled in rprae_train.
 """
 
 from __future__ import annotations
@@ -29,36 +34,59 @@ from rprae_train import config, embeddings, train  # noqa: E402
 PARTS = ("batch", "description forward", "action forward", "binding forward", "backward", "optimizer")
 
 
-def _timed(t: train.Trainer, at: int, n: int) -> list[float]:
-    times = []
+def trainers(preset: config.Preset, emb, sequences, compile_: bool) -> tuple[train.Trainer, train.Trainer, float]:
+    """(before, after, seconds of after's first compiled calls)."""
+    run = train.Run("rprae", preset, 1, 0, emb)
+    before = train.Trainer(run, sequences)
+    before.keep_frozen = False
+    for opt in (before.opt_ae, before.opt_rf):
+        for group in opt.param_groups if opt is not None else ():
+            group["foreach"] = False
+    after = train.Trainer(train.Run("rprae", preset, 1, 0, emb, compile=compile_), sequences)
+    start = time.perf_counter()
+    for at in kinds(preset.train).values():
+        step(after, at)
+    return before, after, time.perf_counter() - start
+
+
+def kinds(cfg: config.TrainConfig) -> dict[str, int]:
+    """An iteration of each kind the recipe has: its position in the schedule."""
+    out = {"autoencoder": cfg.n_ini + cfg.n_ch, "retrofit": cfg.n_ini}
+    if cfg.decoder_refit:
+        out["decoder refit"] = cfg.iterations + 1  # past the first, which re-initializes the decoder
+    return out
+
+
+def counts(cfg: config.TrainConfig) -> dict[str, int]:
+    ae = sum(train.updates(i, cfg, True)[0] for i in range(cfg.iterations))
+    return {"autoencoder": ae, "retrofit": cfg.iterations - ae, "decoder refit": cfg.decoder_refit}
+
+
+def step(t: train.Trainer, at: int) -> float:
+    t.iteration = at  # the schedule position decides which part this iteration updates
+    if at >= t.cfg.iterations and t.opt_dec is None:
+        t.step()  # the refit's first iteration makes its optimizer
+        t.iteration = at
+    start = time.perf_counter()
+    t.step()
+    return time.perf_counter() - start
+
+
+def interleaved(before: train.Trainer, after: train.Trainer, at: int, n: int) -> tuple[float, float]:
+    """Median ms of an iteration at `at`, the two trainers alternating, n each."""
+    step(before, at)
+    times: tuple[list[float], list[float]] = ([], [])
     for _ in range(n):
-        t.iteration = at  # the schedule position decides which part this iteration updates
-        start = time.perf_counter()
-        t.step()
-        times.append(time.perf_counter() - start)
-    return times
+        for t, out in zip((before, after), times):
+            out.append(step(t, at))
+    return statistics.median(times[0]) * 1000, statistics.median(times[1]) * 1000
 
 
-def measure(preset: str, threads: int, sequences, emb, iterations: int) -> dict[str, float]:
-    p = config.preset(preset, embed_dim=emb.dim, threads=threads)
-    t = train.Trainer(train.Run("rprae", p, 1, 0, emb), sequences)
-    torch.set_num_threads(threads)
-    cfg = p.train
-    ae_at, rf_at = cfg.n_ini + cfg.n_ch, cfg.n_ini  # an autoencoder and a retrofit iteration of Algorithm 1
-    _timed(t, ae_at, 2)
-    ae = statistics.median(_timed(t, ae_at, iterations)) * 1000
-    rf = statistics.median(_timed(t, rf_at, iterations)) * 1000
-    share = sum(train.updates(i, cfg, True)[0] for i in range(cfg.iterations)) / cfg.iterations
+def parts(t: train.Trainer, at: int) -> dict[str, float]:
     with profile(activities=[ProfilerActivity.CPU]) as prof:
-        _timed(t, ae_at, 1)
-    parts = {e.key: e.cpu_time_total / 1000 for e in prof.key_averages() if e.key in PARTS}
-    return {
-        "ae": ae,
-        "rf": rf,
-        "ms": share * ae + (1 - share) * rf,
-        **{k: parts.get(k, 0.0) for k in PARTS},
-        "iterations": cfg.iterations,
-    }
+        step(t, at)
+    found = {e.key: e.cpu_time_total / 1000 for e in prof.key_averages() if e.key in PARTS}
+    return {k: found.get(k, 0.0) for k in PARTS}
 
 
 def main() -> None:
@@ -69,38 +97,40 @@ def main() -> None:
             "RPRAE_DATA", str(Path(__file__).resolve().parents[2] / "shared" / "datasets" / "prae_nao")
         ),
     )
-    ap.add_argument("--presets", default="tiny,cpu,paper")
-    ap.add_argument("--threads", default="1,2")
+    ap.add_argument("--preset", default="cpu-refit-arm")
+    ap.add_argument("--embeddings", default="minilm-l6-v2")
+    ap.add_argument("--iterations", type=int, default=30, help="of each kind, per trainer")
+    ap.add_argument("--no-compile", action="store_true", help="'after' runs the decoder eager")
     ap.add_argument("--quick", action="store_true")
     args = ap.parse_args()
-    presets = ["tiny"] if args.quick else args.presets.split(",")
-    threads = [1] if args.quick else [int(t) for t in args.threads.split(",")]
-    sequences, emb = nao.load(args.data), embeddings.load()
+    name, emb_name, n = ("tiny", "glove-6b-50d", 3) if args.quick else (args.preset, args.embeddings, args.iterations)
+    sequences, emb = nao.load(args.data), embeddings.load(emb_name)
+    torch.set_num_threads(1)
+    preset = config.preset(name, embed_dim=emb.dim, threads=1)
+    before, after, compile_s = trainers(preset, emb, sequences, not args.no_compile and not args.quick)
+    cfg = preset.train
     print(
-        "rPRAE training iteration on the NAO data (fold 1, batch per preset, GloVe 6B "
-        f"50d); torch {torch.__version__}, {os.cpu_count()} CPUs"
+        f"rPRAE training iterations, preset {name} with {emb_name} on the NAO data (fold 1, batch {cfg.batch}), "
+        f"one thread; torch {torch.__version__}; the decoder {'compiled' if after.compiled else 'eager'} after"
     )
     print()
+    print("| iteration | per run | before ms | after ms | before / after |")
+    print("|---|---|---|---|---|")
+    minutes = [0.0, compile_s / 60]
+    for kind, at in kinds(cfg).items():
+        b, a = interleaved(before, after, at, n)
+        count = counts(cfg)[kind]
+        minutes[0] += b * count / 60_000
+        minutes[1] += a * count / 60_000
+        print(f"| {kind} | {count} | {b:.1f} | {a:.1f} | {b / a:.2f} |")
     print(
-        "| preset | threads | ms autoencoder it. | ms retrofit it. | ms mean (Algorithm 1) | "
-        + " | ".join(PARTS)
-        + " | one rPRAE fold |"
+        f"| a run | {cfg.total_iterations} | {minutes[0]:.1f} min | {minutes[1]:.1f} min | "
+        f"{minutes[0] / minutes[1]:.2f} |"
     )
-    print("|---|---|---|---|---|" + "---|" * len(PARTS) + "---|")
-    for name in presets:
-        for th in threads:
-            n = 3 if args.quick else (5 if name == "paper" else 20)
-            r = measure(name, th, sequences, emb, n)
-            fold_min = r["ms"] * r["iterations"] / 60_000
-            parts = " | ".join(f"{r[k]:.1f}" for k in PARTS)
-            print(f"| {name} | {th} | {r['ae']:.1f} | {r['rf']:.1f} | {r['ms']:.1f} | {parts} | {fold_min:.1f} min |")
     print()
-    print(
-        "Parts are milliseconds of one profiled autoencoder iteration (profiling adds a little). A retrofit iteration"
-    )
-    print(
-        "skips the action decoder (its losses do not reach the retrofit layer). PRAE runs autoencoder iterations only."
-    )
+    print(f"the compiled decoder's first calls: {compile_s:.1f} s (counted in the run's minutes above)")
+    ae = parts(after, kinds(cfg)["autoencoder"])
+    print("one profiled autoencoder iteration of 'after', ms: " + ", ".join(f"{k} {v:.1f}" for k, v in ae.items()))
 
 
 if __name__ == "__main__":

@@ -48,6 +48,9 @@ def test_the_description_says_from_which_iteration_when_it_is_not_one_stretch_fr
     assert two == "torch 2.16.0, AVX2, AMD EPYC from iteration 0; torch 2.15.0, AVX512, AMD EPYC from iteration 500"
 
 
+EAGER = {"action_decoder": "eager"}  # what the trainer adds: whether the action decoder was compiled
+
+
 def test_a_checkpoint_records_each_stretch_and_an_old_one_gets_its_resumed_stretch(tmp_path, monkeypatch):
     emb = embeddings.load(fake_nao.write_embeddings(tmp_path / "e.txt"))
     recordings = nao.load(fake_nao.write(tmp_path / "nao", patterns=(0, 1, 3, 4, 2, 40)))
@@ -57,13 +60,16 @@ def test_a_checkpoint_records_each_stretch_and_an_old_one_gets_its_resumed_stret
 
     monkeypatch.setattr(environment, "current", lambda: dict(HERE))
     ckpt = train.train(run(4), recordings, tmp_path / "run", progress=False)
-    assert checkpoint.read(ckpt)["environments"] == [{"from_iteration": 0, **HERE}]
+    assert checkpoint.read(ckpt)["environments"] == [{"from_iteration": 0, **HERE, **EAGER}]
     monkeypatch.setattr(environment, "current", lambda: dict(THERE))
     ckpt = train.train(run(6), recordings, tmp_path / "run", resume=True, progress=False)
-    assert checkpoint.read(ckpt)["environments"] == [{"from_iteration": 0, **HERE}, {"from_iteration": 4, **THERE}]
+    assert checkpoint.read(ckpt)["environments"] == [
+        {"from_iteration": 0, **HERE, **EAGER},
+        {"from_iteration": 4, **THERE, **EAGER},
+    ]
 
     old = {k: v for k, v in checkpoint.read(ckpt).items() if k != "environments"}
     checkpoint.save(ckpt, old)
     ckpt = train.train(run(8), recordings, tmp_path / "run", resume=True, progress=False)
-    assert checkpoint.read(ckpt)["environments"] == [{"from_iteration": 6, **THERE}]
-    assert checkpoint.load_model(ckpt)[1].environments == [{"from_iteration": 6, **THERE}]
+    assert checkpoint.read(ckpt)["environments"] == [{"from_iteration": 6, **THERE, **EAGER}]
+    assert checkpoint.load_model(ckpt)[1].environments == [{"from_iteration": 6, **THERE, **EAGER}]

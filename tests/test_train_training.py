@@ -170,6 +170,51 @@ def test_same_seed_same_weights(small_embeddings, fake_data):
         assert torch.equal(x, y), name
 
 
+def test_a_compiled_decoder_trains_the_same_for_a_seed_within_rounding_of_eager(small_embeddings, fake_data):
+    emb, _ = small_embeddings
+    runs = []
+    for compiled in (True, True, False):
+        t = trainer(emb, fake_data, decoder_refit=10)
+        if compiled:
+            t.compile_decoder()
+        steps = [t.step() for _ in range(t.cfg.total_iterations)]
+        runs.append((steps, t.model.state_dict(), [s["action_decoder"] for s in t.state()["environments"]]))
+    (first, weights, on), (again, weights_again, _), (eager, _, off) = runs
+    assert on == ["compiled"] and off == ["eager"]  # what the checkpoint records
+    assert first == again and all(torch.equal(weights[k], weights_again[k]) for k in weights)
+    assert max(abs(a[k] - b[k]) for a, b in zip(first, eager) for k in a) <= 1e-5
+
+
+def test_a_decoder_inductor_cannot_compile_runs_eager_saying_why(small_embeddings, fake_data, monkeypatch):
+    def no_compiler(f, **_):
+        def failing(*args, **kwargs):
+            raise RuntimeError("InvalidCxxCompiler: No working C++ compiler found")
+
+        return failing
+
+    emb, _ = small_embeddings
+    monkeypatch.setattr(torch, "compile", no_compiler)
+    t = trainer(emb, fake_data)
+    t.compile_decoder()
+    eager = trainer(emb, fake_data)
+    with pytest.warns(
+        UserWarning, match=r"torch.compile of the action decoder failed \(InvalidCxxCompiler.*\): it runs"
+    ):
+        assert t.step() == eager.step()
+    assert not t.compiled and t.environment["action_decoder"] == "eager"
+    assert [s["action_decoder"] for s in t.environments] == ["eager"]
+
+
+def test_compile_auto_compiles_long_runs_where_a_compiler_is_found(monkeypatch):
+    assert not train.compiles("auto", 20) and not train.compiles("off", 18_000) and train.compiles("on", 20)
+    monkeypatch.setenv("CXX", "no-such-compiler")
+    assert not train.compiles("auto", 18_000)
+    monkeypatch.setenv("CXX", "sh")  # any program on PATH
+    assert train.compiles("auto", 18_000)
+    with pytest.raises(ValueError, match="--compile is auto, on or off, got 'yes'"):
+        train.compiles("yes", 10)
+
+
 def test_checkpoint_rebuilds_the_exact_model(small_embeddings, fake_data, tmp_path):
     emb, _ = small_embeddings
     t = trainer(emb, fake_data)
@@ -383,6 +428,35 @@ class TestRealData:
         for _ in range(200):
             words = t.data.batch(t.sample()).words
             assert not set(words.flatten().tolist()) & held_out  # the encoder's input and the decoder's targets
+
+    def test_keeping_the_frozen_encoders_z_gives_bitwise_the_run_that_recomputes_it(self, sequences):
+        """Algorithm 1's retrofit phases and the decoder refit read the frozen action encoder's z (and, in the
+        refit with the arm gate, the descriptions'); kept once per phase, every loss and weight is the same."""
+        emb = embeddings.load()
+        p = config.preset("cpu-refit-arm", embed_dim=emb.dim, iterations=40, n_ch=10, decoder_refit=25, batch=32)
+        runs = []
+        for keep in (True, False):
+            t = train.Trainer(train.Run("rprae", p, 1, 3, emb), sequences)
+            t.keep_frozen = keep
+            runs.append(([t.step() for _ in range(p.train.total_iterations)], t.state()))
+        (kept, kept_state), (recomputed, recomputed_state) = runs
+        assert kept == recomputed
+        assert_same_weights(kept_state, recomputed_state)
+        assert sum("action" not in h for h in kept[:40]) >= 15  # retrofit iterations were among them
+
+    def test_the_kept_z_goes_stale_when_its_encoder_moves(self, sequences):
+        emb = embeddings.load()
+        p = config.preset("cpu", embed_dim=emb.dim, iterations=30, n_ch=5, batch=16)
+        t = train.Trainer(train.Run("rprae", p, 1, 0, emb), sequences)
+        t.iteration = 1  # a retrofit phase: z_act kept
+        t.step()
+        kept = t.frozen["actions"]
+        t.iteration = 6  # an autoencoder phase: the encoder moves, z_act is dropped and computed anew after
+        t.step()
+        assert "actions" not in t.frozen
+        t.iteration = 11
+        t.step()
+        assert not torch.equal(t.frozen["actions"], kept)
 
     def test_a_short_run_on_one_fold_learns(self, sequences):
         emb = embeddings.load()

@@ -111,6 +111,7 @@ def register_train(sub: Any) -> None:
     )
     p.add_argument("--threads", type=positive, help="torch threads (default 1)")
     p.add_argument("--device", default="cpu", help="cpu (default), cuda or cuda:N; a run resumes on any device")
+    _add_compile(p)
     p.add_argument("--checkpoint-every", type=positive, help="iterations between checkpoints")
     p.add_argument(
         "--retrofit-noise",
@@ -206,7 +207,16 @@ def train_command(args: argparse.Namespace) -> int:
     if args.stop_gradient is not None:
         overrides["detach_stop"] = args.stop_gradient == "detached"
     preset = config.preset(args.preset, model=args.model, embed_dim=emb.dim, **overrides)
-    run = train.Run(args.model, preset, args.fold, args.seed, emb, "all" if args.all_actions else "train", args.device)
+    run = train.Run(
+        args.model,
+        preset,
+        args.fold,
+        args.seed,
+        emb,
+        "all" if args.all_actions else "train",
+        args.device,
+        train.compiles(args.compile, preset.train.total_iterations),
+    )
     try:
         ckpt = train.train(
             run,
@@ -344,6 +354,7 @@ def register_reproduce(sub: Any) -> None:
         "--address, the CPUs of the Ray started here",
     )
     p.add_argument("--device", default="cpu", help="where the runs train: cpu (default), cuda or cuda:N")
+    _add_compile(p)
     p.add_argument(
         "--backend",
         default="processes",
@@ -406,11 +417,23 @@ def reproduce_command(args: argparse.Namespace) -> int:
     runs = plan.plan(embeddings, folds, ablation, seeds, config.PRESETS[args.preset].train.schedule)
     jobs = args.jobs or min(os.cpu_count() or 1, len(runs))
     train.device(args.device)  # refused here, not in every worker
+    train.compiles(args.compile, 0)  # a bad choice refused here, not in every worker
     settings = plan.Settings(
-        find_root(args.data), Path(args.out), args.preset, args.report, args.device, _drawn_prior(args)
+        find_root(args.data), Path(args.out), args.preset, args.report, args.device, args.compile, _drawn_prior(args)
     )
     print(f"report: {reproduce.reproduce(settings, runs, jobs, progress=not args.quiet, backend=backend)}")
     return 0
+
+
+def _add_compile(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--compile",
+        choices=["auto", "on", "off"],
+        default="auto",
+        help="the action decoder through torch.compile: auto (default) for runs of 2,000 iterations or more where "
+        "a C++ compiler is found; its sums round otherwise than eager's (losses within 1e-6 over 100 iterations), "
+        "the same for a seed, recorded in the checkpoint",
+    )
 
 
 def _needs_ray() -> None:

@@ -43,7 +43,10 @@ def cpu_model(cpuinfo: Path = Path("/proc/cpuinfo")) -> str:
 
 def extended(stretches: list[dict[str, Any]], iteration: int, env: Environment) -> list[dict[str, Any]]:
     """The stretches of a training (each `{"from_iteration": i, **environment}`) continued from `iteration`
-    under `env`: unchanged when the last stretch had the same environment, else with a new one."""
+    under `env`: unchanged when the last stretch had the same environment, else with a new one (which replaces
+    a last stretch that had not yet trained an iteration)."""
+    if stretches and stretches[-1]["from_iteration"] == iteration:
+        stretches = stretches[:-1]  # a stretch that trained no iteration is not one
     if stretches and {k: v for k, v in stretches[-1].items() if k != "from_iteration"} == env:
         return list(stretches)
     return [*stretches, {"from_iteration": iteration, **env}]
@@ -52,7 +55,11 @@ def extended(stretches: list[dict[str, Any]], iteration: int, env: Environment) 
 def describe(stretches: list[dict[str, Any]]) -> str:
     """One line: "torch 2.16.0, AVX2, AMD EPYC" per stretch, from which iteration when there are several or the
     first is not from 0 (a checkpoint written before environments were recorded, then resumed)."""
-    parts = [f"torch {s['torch']}, {s['cpu_capability']}, {s['cpu']}" for s in stretches]
+    compiled = {True: ", the action decoder compiled", False: ""}
+    parts = [
+        f"torch {s['torch']}, {s['cpu_capability']}, {s['cpu']}{compiled[s.get('action_decoder') == 'compiled']}"
+        for s in stretches
+    ]
     if len(parts) > 1 or (stretches and stretches[0]["from_iteration"] > 0):
         parts = [f"{p} from iteration {s['from_iteration']}" for p, s in zip(parts, stretches)]
     return "; ".join(parts) if parts else "not recorded"

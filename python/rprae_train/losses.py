@@ -101,6 +101,7 @@ def compute(
     weights: LossWeights = LossWeights(),
     detach_stop: bool = True,
     unpaired: Unpaired = "pattern",
+    z_act: torch.Tensor | None = None,
 ) -> dict[str, torch.Tensor]:
     """The losses of one batch, unweighted; 'total' is their sum by `weights`. Profiler labels name the parts.
 
@@ -109,8 +110,11 @@ def compute(
         joint nor the stop loss reaches the retrofit layer, so its gradient is the
         same, and an iteration costs about half. `noise` goes to `RPRAE.token_table`;
     `detach_stop` to `ActionRAE.decode`, `unpaired` to `same_combinations`. The `crossed` term is computed only
-    where its weight is not 0.
+    where its weight is not 0. With ``action=False`` the batch's z_act (B, Z) may be given, as the action encoder
+    gives it (the trainer keeps it while the encoder is frozen).
     """
+    if action and z_act is not None:
+        raise ValueError("z_act is given only where the action branch is not trained (action=False)")
     with record_function("description forward"):
         table = model.token_table(noise)
         z_dsc = model.encode_description(batch.words, table)
@@ -119,7 +123,8 @@ def compute(
         out = {"description": F.cross_entropy(logits.reshape(-1, logits.shape[-1]), targets.reshape(-1))}
 
     with record_function("action forward"), torch.set_grad_enabled(action and torch.is_grad_enabled()):
-        z_act = model.action.encode(batch.joints, batch.image, batch.lengths)
+        if z_act is None:
+            z_act = model.action.encode(batch.joints, batch.image, batch.lengths)
         if action:
             out.update(decoding(model, z_act, batch, detach_stop, z_dsc))
             if weights.crossed:  # the decoder must then read the arm from the image: a description cannot tell it

@@ -51,6 +51,7 @@ class Settings:
     preset: str = "cpu"
     report: str = "report.md"  # the report's file name in `out`
     device: str = "cpu"  # where the runs train (rprae_train.train.device)
+    compile: str = "auto"  # whether each run compiles its action decoder (rprae_train.train.compiles)
     neighbour_prior: NeighbourPrior | None = None  # each run also evaluated through it (rprae_rt.neighbour_prior)
 
     def folder(self, spec: RunSpec) -> Path:

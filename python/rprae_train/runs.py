@@ -39,7 +39,15 @@ def execute(spec: RunSpec, settings: Settings, sequences: list[Recording] | None
     emb = embeddings.load(spec.embeddings)
     preset = config.preset(settings.preset, model=spec.model, embed_dim=emb.dim, schedule=spec.schedule)
     ckpt = train.train(
-        train.Run(spec.model, preset, spec.fold, spec.seed, emb, device=settings.device),
+        train.Run(
+            spec.model,
+            preset,
+            spec.fold,
+            spec.seed,
+            emb,
+            device=settings.device,
+            compile=train.compiles(settings.compile, preset.train.total_iterations),
+        ),
         sequences,
         folder,
         resume=True,

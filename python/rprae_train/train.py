@@ -7,6 +7,10 @@ momentum. PRAE (no retrofit) updates the autoencoders on every iteration;
 the "joint" schedule (an ablation) updates both on every iteration, and
 `joint_from` switches Algorithm 1 to it from that iteration on. Then, with `decoder_refit`, a re-initialized
 action decoder is trained alone on the frozen action encoder's z (`Trainer.refit_step`).
+
+What a frozen part gives is computed once while it stays frozen (`Trainer.frozen`: the action encoder's z through
+a retrofit phase and the refit, bitwise what each batch gave), and the action decoder may be compiled
+(`Trainer.compile_decoder`).
 """
 
 from __future__ import annotations
@@ -14,7 +18,9 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import shutil
 import time
+import warnings
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -47,6 +53,21 @@ def updates(i: int, cfg: TrainConfig, has_retrofit: bool) -> tuple[bool, bool]:
     return ae, not ae
 
 
+COMPILE_FROM = 2_000  # iterations from which --compile auto compiles: its first compile (about 150 s, seconds once
+# inductor's cache has it) is then repaid (the shipped recipe: 29 against 33 min a run, benches/bench_train.py)
+
+
+def compiles(choice: str, iterations: int) -> bool:
+    """Whether a run of `iterations` compiles its action decoder for --compile `choice`: "on", "off", or "auto":
+    a run of COMPILE_FROM iterations or more, where a C++ compiler (inductor's need) is found."""
+    if choice not in ("auto", "on", "off"):
+        raise ValueError(f"--compile is auto, on or off, got {choice!r}")
+    if choice == "auto":
+        compiler = os.environ.get("CXX", "c++")
+        return iterations >= COMPILE_FROM and shutil.which(compiler) is not None
+    return choice == "on"
+
+
 def device(name: str) -> torch.device:
     """`name` ("cpu", "cuda", "cuda:N") as a device this torch can train on; ValueError naming what is missing."""
     if name == "cpu":
@@ -61,6 +82,10 @@ def device(name: str) -> torch.device:
     # cuBLAS is deterministic only with a fixed workspace, set before its first use.
     os.environ.setdefault("CUBLAS_WORKSPACE_CONFIG", ":4096:8")
     return chosen
+
+
+FROZEN_CHUNK = 2048  # pairs encoded at once when the descriptions' z is kept
+FOREACH = True  # Adam's multi-tensor path: fewer small ops a step, the same weights bitwise (tested)
 
 
 class PairData:
@@ -105,6 +130,10 @@ class Run:
     embeddings: Embeddings
     actions: Actions = "train"  # "all": train on the test actions too (fold 0, for a shipped model)
     device: str = "cpu"  # where to train ("cuda", "cuda:N"); not part of the recipe: a run resumes on any device
+    # The action decoder through torch.compile (Trainer.compile_decoder); not part of the recipe either, but its
+    # sums round otherwise than eager's (the shipped recipe over 100 iterations: losses within 1e-6, weights within
+    # 3e-5, the same for a seed), so each stretch of a run records it.
+    compile: bool = False
 
 
 class Trainer:
@@ -122,9 +151,9 @@ class Trainer:
         self.scenes, self.initial_posture = nao.scenes(sequences), nao.initial_posture(sequences)  # for export
         vectors = torch.from_numpy(run.embeddings.table(TOKENS))
         self.model = RPRAE(run.preset.model, vectors).to(self.device)
-        self.opt_ae = torch.optim.Adam(self.model.autoencoder_parameters(), lr=self.cfg.lr)
+        self.opt_ae = torch.optim.Adam(self.model.autoencoder_parameters(), lr=self.cfg.lr, foreach=FOREACH)
         self.opt_rf = (
-            torch.optim.Adam(self.model.retrofit.parameters(), lr=self.cfg.retrofit_lr or self.cfg.lr)
+            torch.optim.Adam(self.model.retrofit.parameters(), lr=self.cfg.retrofit_lr or self.cfg.lr, foreach=FOREACH)
             if self.model.retrofit
             else None
         )
@@ -136,9 +165,45 @@ class Trainer:
             else None
         )
         self.opt_dec: torch.optim.Optimizer | None = None  # the decoder refit's, made on its first iteration
+        # What the frozen parts give, computed once while they stay frozen (`_frozen`): "actions", every
+        # recording's z_act, while the autoencoders are not updated (a retrofit phase, the refit); "descriptions",
+        # every pair's z_dsc, while neither they nor the retrofit layer are (the refit). Bitwise what a batch gives.
+        self.frozen: dict[str, torch.Tensor] = {}
+        self.keep_frozen = True  # False: each batch's z computed anew, as before (benches/bench_train.py compares)
         self.iteration = 0
-        self.environment = environment.current()
+        self.compiled = False
+        self.environment = {**environment.current(), "action_decoder": "eager"}
         self.environments = environment.extended([], 0, self.environment)
+        if run.compile:
+            self.compile_decoder()
+
+    def compile_decoder(self) -> None:
+        """ActionRAE.decode through torch.compile (inductor, one graph for the batches' padded length): its step
+        loop is about 14,000 small ops an autoencoder iteration. Where inductor cannot compile (no C++ compiler,
+        say) the decoder runs eager, with a warning that says why, and the run's environment records it."""
+        eager = self.model.action.decode
+        compiled = torch.compile(eager, dynamic=False)
+
+        def decode(*args: Any, **kwargs: Any) -> tuple[torch.Tensor, torch.Tensor]:
+            if self.compiled:
+                try:
+                    with warnings.catch_warnings():  # dynamo's tracing reads .grad of non-leaf tensors: not ours
+                        warnings.filterwarnings("ignore", "The .grad attribute of a Tensor that is not a leaf")
+                        return compiled(*args, **kwargs)
+                except Exception as e:  # inductor's and dynamo's own error types
+                    reason = (str(e).strip().splitlines() or [type(e).__name__])[0][:200]
+                    warnings.warn(f"torch.compile of the action decoder failed ({reason}): it runs eager", stacklevel=2)
+                    self._record_decoder(compiled=False)
+            return eager(*args, **kwargs)
+
+        self.model.action.decode = decode  # type: ignore[method-assign]
+        self._record_decoder(compiled=True)
+
+    def _record_decoder(self, compiled: bool) -> None:
+        """How the action decoder runs from this iteration on, in the run's environment."""
+        self.compiled = compiled
+        self.environment = {**self.environment, "action_decoder": "compiled" if compiled else "eager"}
+        self.environments = environment.extended(self.environments, self.iteration, self.environment)
 
     def sample(self) -> np.ndarray:
         return self.rng.integers(0, len(self.data), size=self.cfg.batch)
@@ -158,7 +223,8 @@ class Trainer:
         ae, rf = updates(self.iteration, self.cfg, self.opt_rf is not None)
         self.model.train()
         with record_function("batch"):
-            batch = self.data.batch(self.sample())
+            idx = self.sample()
+            batch = self.data.batch(idx)
         out = losses.compute(
             self.model,
             batch,
@@ -167,6 +233,7 @@ class Trainer:
             weights=self.cfg.loss_weights,
             detach_stop=self.cfg.detach_stop,
             unpaired=self.cfg.unpaired,
+            z_act=None if ae or not self.keep_frozen else self._frozen("actions")[self._sequences(idx)],
         )
         self.opt_ae.zero_grad(set_to_none=True)
         if self.opt_rf is not None:
@@ -186,10 +253,15 @@ class Trainer:
         if self.opt_dec is None:
             self._reset_decoder()
         self.model.train()
-        batch = self.data.batch(self.sample())
-        with torch.no_grad():
-            z = self.model.action.encode(batch.joints, batch.image, batch.lengths)
-            z_dsc = self.model.encode_description(batch.words) if self.model.cfg.arm_gate else None
+        idx = self.sample()
+        batch = self.data.batch(idx)
+        if self.keep_frozen:
+            z = self._frozen("actions")[self._sequences(idx)]
+            z_dsc = self._frozen("descriptions")[torch.from_numpy(idx)] if self.model.cfg.arm_gate else None
+        else:
+            with torch.no_grad():
+                z = self.model.action.encode(batch.joints, batch.image, batch.lengths)
+                z_dsc = self.model.encode_description(batch.words) if self.model.cfg.arm_gate else None
         if self.cfg.refit_noise:  # drawn from the saved sampler, so that a resumed refit is the same
             noise = self.rng.standard_normal(tuple(z.shape), dtype=np.float32)
             z = z + self.cfg.refit_noise * torch.from_numpy(noise).to(z.device)
@@ -216,13 +288,32 @@ class Trainer:
     def _decoder_optimizer(self) -> torch.optim.Optimizer:
         params = [p for m in self.model.action.decoder_modules() for p in m.parameters()]
         if self.cfg.refit_weight_decay:
-            return torch.optim.AdamW(params, lr=self.cfg.lr, weight_decay=self.cfg.refit_weight_decay)
-        return torch.optim.Adam(params, lr=self.cfg.lr)
+            return torch.optim.AdamW(params, lr=self.cfg.lr, weight_decay=self.cfg.refit_weight_decay, foreach=FOREACH)
+        return torch.optim.Adam(params, lr=self.cfg.lr, foreach=FOREACH)
 
     def _update(self, opt: torch.optim.Optimizer) -> None:
         if self.cfg.grad_clip > 0:
             torch.nn.utils.clip_grad_norm_([p for g in opt.param_groups for p in g["params"]], self.cfg.grad_clip)
         opt.step()
+        if opt is self.opt_ae:  # the encoders moved: what they gave is stale
+            self.frozen.clear()
+        elif opt is self.opt_rf:  # the token table moved: the descriptions' z with it
+            self.frozen.pop("descriptions", None)
+
+    def _sequences(self, idx: np.ndarray) -> torch.Tensor:
+        return self.data.pair_seq[torch.from_numpy(idx).to(self.data.pair_seq.device)]
+
+    def _frozen(self, what: str) -> torch.Tensor:
+        """`frozen[what]`, computed for every recording ("actions") or pair ("descriptions") if not kept."""
+        if what not in self.frozen:
+            d = self.data
+            with torch.no_grad():
+                if what == "actions":
+                    self.frozen[what] = self.model.action.encode(d.joints, d.image, d.lengths)
+                else:
+                    chunks = torch.split(d.pair_words, FROZEN_CHUNK)
+                    self.frozen[what] = torch.cat([self.model.encode_description(w) for w in chunks])
+        return self.frozen[what]
 
     def meta(self) -> checkpoint.Meta:
         return checkpoint.Meta(
@@ -292,12 +383,16 @@ class Trainer:
                     f"{state['train_config'][key]}, this run has {getattr(self.cfg, key)}"
                 )
         self.model.load_state_dict(state["model_state"])
+        self.frozen.clear()
         self.opt_ae.load_state_dict(state["optimizers"]["autoencoders"])
         if self.opt_rf is not None:
             self.opt_rf.load_state_dict(state["optimizers"]["retrofit"])
         if state["optimizers"].get("decoder") is not None:
             self.opt_dec = self._decoder_optimizer()
             self.opt_dec.load_state_dict(state["optimizers"]["decoder"])
+        for opt in (self.opt_ae, self.opt_rf, self.opt_dec):
+            for group in opt.param_groups if opt is not None else ():
+                group["foreach"] = FOREACH  # a checkpoint's groups carry the setting they were saved with
         self.rng.bit_generator.state = state["sampler"]
         self.iteration = int(state["iteration"])
         self.environments = environment.extended(state.get("environments") or [], self.iteration, self.environment)
