@@ -9,7 +9,8 @@ earlier one is `python/rprae_rt` at git revision REV (default: the last before t
 with this build's native module. PyTorch eager is the checkpoint's model, or without one the bundle's
 architecture with fresh weights (torch's act computes all max_steps steps whatever its weights, so its time is
 the trained model's), built before the timing and run under torch.no_grad(). With a bundle that has a word
-encoder, act() is also timed on commands whose adverb is outside the table, each word's first use.
+encoder, act() is also timed on commands whose adverb is outside the table, each word's first use; with a
+lexicon, on commands whose adverb the lexicon grounds, each word's first use.
 """
 
 from __future__ import annotations
@@ -198,10 +199,21 @@ def main() -> None:
         print("|---|---|---|---|")
         print(f"| {COMMAND!r} (table words) | {o50:.3f} | {percentiles(times['rprae_rt'])[1]:.3f} | 1.0 |")
         print(f"| 'push red <w>', <w> outside the table | {w50:.3f} | {w99:.3f} | {w50 / o50:.1f} |")
+    grounded = time_lexicon_words(bundle, min(300, args.calls))
+    if grounded:
+        l50, l99 = percentiles(grounded)
+        print()
+        print(f"act('push red <adverb of the lexicon>'), each word's first use, {len(grounded)} words")
+        print()
+        print("| command | p50 ms | p99 ms | ms more than table words (p50) |")
+        print("|---|---|---|---|")
+        print(f"| 'push red <w>', <w> grounded by the lexicon | {l50:.3f} | {l99:.3f} | {l50 - o50:.3f} |")
+        print(f"target: <= 1 ms more than table words: {'met' if l50 - o50 <= 1 else 'NOT met'}")
 
 
 def time_outside_words(bundle: str, n: int) -> list[float]:
-    """act() times of 'push red <w>' for n words outside the table that read as an adverb, first use each."""
+    """act() times of 'push red <w>' for n words outside the table and the lexicon that read as an adverb, first
+    use each."""
     import rprae_rt
     from rprae_train import embeddings
 
@@ -213,8 +225,10 @@ def time_outside_words(bundle: str, n: int) -> list[float]:
     for w in embeddings.load().most_frequent(400_000)[60_000:]:
         if len(words) == n:
             break
-        if w.isalpha() and w.islower() and w not in table and probe.ground(w)[0].part_of_speech == "adverb":
-            words.append(w)
+        if w.isalpha() and w.islower() and w not in table:
+            (g,) = probe.ground(w)
+            if g.part_of_speech == "adverb" and g.source == "embeddings" and not g.refused:
+                words.append(w)
     timed = rprae_rt.load(bundle)  # its encoder has seen none of them
     timed.act(COMMAND)
     t = time.perf_counter()
@@ -224,6 +238,33 @@ def time_outside_words(bundle: str, n: int) -> list[float]:
     for w in words:
         t = time.perf_counter()
         timed.act(f"push red {w}", strict=False)  # timed, not judged: a weakly grounded word acts too
+        out.append(time.perf_counter() - t)
+    return out
+
+
+def time_lexicon_words(bundle: str, n: int) -> list[float]:
+    """act() times of 'push red <w>' for n words the bundle's lexicon grounds as an adverb, first use each."""
+    import rprae_rt
+
+    timed = rprae_rt.load(bundle)
+    if timed.lexicon is None:
+        return []
+    probe = rprae_rt.load(bundle)
+    adverbs = set(timed.manifest.parts_of_speech["adverb"])
+    words = []
+    for w in (w for w in timed.lexicon.words() if (e := timed.lexicon.get(w)) and e.group in adverbs):
+        if len(words) == n:
+            break
+        try:
+            probe.act(f"push red {w}")
+            words.append(w)
+        except ValueError:  # a word the reading ignores or refuses before grounding ("soon", "then")
+            pass
+    timed.act(COMMAND)
+    out = []
+    for w in words:
+        t = time.perf_counter()
+        timed.act(f"push red {w}")
         out.append(time.perf_counter() - t)
     return out
 

@@ -24,6 +24,19 @@ def copy(dst: Path, encoder: bool = False) -> Path:
     return dst
 
 
+def without_lexicon(dst: Path) -> Path:
+    """The default bundle (with its word encoder) copied to `dst` without its lexicon table: words outside the
+    synonym table are then grounded by their embeddings alone."""
+    copy(dst, encoder=True)
+    manifest = json.loads((dst / "manifest.json").read_text())
+    if manifest.get("lexicon"):
+        (dst / manifest["lexicon"]["table"]).unlink()
+        del manifest["files"][manifest["lexicon"]["table"]]
+        manifest["lexicon"] = None
+        (dst / "manifest.json").write_text(json.dumps(manifest))
+    return dst
+
+
 def edit_manifest(bundle: Path, edit: Callable[[dict[str, Any]], None]) -> Path:
     manifest = json.loads((bundle / "manifest.json").read_text())
     edit(manifest)

@@ -187,12 +187,12 @@ sys.exit(main({argv!r}))
 def test_ground_says_how_each_word_reads_and_where_its_vector_came_from():
     import json
 
-    res = rprae("ground", "black", "unhurriedly", "--json")  # a frequent word, in the table; a rare one
+    res = rprae("ground", "black", "gingerly", "--json")  # a frequent word, in the table; a rare one
     assert res.returncode == 0, res.stderr
-    black, unhurriedly = json.loads(res.stdout)
-    assert black["word"] == "black" and not black["encoded"] and unhurriedly["encoded"]
-    text = rprae("ground", "unhurriedly").stdout
-    assert text.startswith("'unhurriedly' -> adverb") and "embedded by the word encoder" in text
+    black, gingerly = json.loads(res.stdout)
+    assert black["word"] == "black" and not black["encoded"] and gingerly["encoded"]
+    text = rprae("ground", "gingerly").stdout
+    assert text.startswith("'gingerly' -> adverb") and "embedded by the word encoder" in text
 
 
 def test_ground_counts_a_thesaurus_by_group(tmp_path):

@@ -83,7 +83,7 @@ def test_training_package_ships_in_the_same_distribution_and_registers_its_comma
 
     commands = {e.name: e.value for e in distribution("rprae").entry_points if e.group == "rprae.commands"}
     names = (
-        *("train", "evaluate", "reproduce", "export", "add-word-encoder"),
+        *("train", "evaluate", "reproduce", "export", "add-word-encoder", "add-lexicon"),
         *("synonyms", "set-threshold", "set-neighbour-prior", "probe-embeddings"),
     )
     assert commands == {c: f"rprae_train.cli:register_{c.replace('-', '_')}" for c in names}

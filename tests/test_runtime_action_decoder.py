@@ -54,7 +54,7 @@ def todays_act(model, text, scene):
     """act() as the runtime computed it before it decoded natively: one retrofit run of <BOS> and the words,
     the description encoder, the graph's decoder cut at the first stop."""
     roles = model.act(text, scene).grounding  # how the command is read did not change
-    acted = [g.word for g in roles]
+    acted = [g.word if g.in_table else g.nearest for g in roles]  # a word outside the table as read
     pretrained, _ = model._drawn(model._embed(acted), acted, [g.part_of_speech for g in roles])
     embedded = model._retrofit(np.concatenate([model._bos[None], pretrained]))
     sequence = np.concatenate([embedded, embedded[:1]])[None]
@@ -68,7 +68,7 @@ def test_act_gives_what_it_gave_before_within_rounding(model):
         (("red", "green"), "shove crimson hastily"),
         (("red", "yellow"), "press red quickly"),
     ]
-    assert model.act("press red quickly").drawn == ("press",)  # the neighbour prior's path is among them
+    assert model.act("press red quickly").grounding[0].nearest != "press"  # acted as a trained word
     assert_same(
         [model.act(text, scene).joints for scene, text in commands], [todays_act(model, t, s) for s, t in commands]
     )

@@ -197,13 +197,13 @@ def test_a_word_encoder_of_the_wrong_dimension_is_named(encoder_bundle):
         match=r"word_encoder.onnx: embeds 'the' as shape \(1, 50\); the bundle's vectors "
         r"are \(1, 384\)",
     ):
-        model.act("push crimson fast")
+        model.act("push red gingerly", strict=False)
 
 
 def test_a_word_encoder_giving_nan_is_refused_not_acted_on(encoder_bundle):
     bundles.map_output(encoder_bundle, "word_encoder.onnx", "vectors", *_times(float("nan")))
     with pytest.raises(ValueError, match="word_encoder.onnx: its output 'vectors' is not finite"):
-        rprae_rt.load(encoder_bundle).act("push crimson fast", strict=False)
+        rprae_rt.load(encoder_bundle).act("push red gingerly", strict=False)
 
 
 def test_token_ids_beyond_the_word_encoders_table_are_named(encoder_bundle):
@@ -216,7 +216,7 @@ def test_token_ids_beyond_the_word_encoders_table_are_named(encoder_bundle):
         match=r"word_encoder.onnx does not fit tokenizer.json: word_encoder.onnx: "
         r"onnxruntime failed running it",
     ):
-        rprae_rt.load(encoder_bundle).act("push crimson fast")
+        rprae_rt.load(encoder_bundle).act("push red gingerly", strict=False)
 
 
 @pytest.mark.parametrize("name", bundles.ENCODER_FILES)
@@ -224,7 +224,7 @@ def test_a_file_changed_after_load_is_refused_not_used(encoder_bundle, name):
     model = rprae_rt.load(encoder_bundle)  # the word encoder loads on the first word outside the table
     (encoder_bundle / name).write_bytes((encoder_bundle / name).read_bytes() + b" ")
     with pytest.raises(ValueError, match=f"{name}: sha256 does not match the manifest"):
-        model.act("push crimson fast")
+        model.act("push red gingerly", strict=False)
 
 
 def test_graphs_are_run_from_the_bytes_that_were_checked(bundle):

@@ -8,6 +8,7 @@ import sys
 
 import numpy as np
 import pytest
+from tests import bundles
 
 import rprae_rt
 from rprae_rt import bundle as bundle_files
@@ -54,28 +55,37 @@ def test_a_command_with_words_never_paired_with_actions_is_grounded():
 
 
 def test_the_shipped_neighbour_prior_draws_new_verbs_and_adverbs_but_never_a_trained_word():
-    prior = default.model().manifest.neighbour_prior
+    m = default.model()
+    prior = m.manifest.neighbour_prior
     assert prior is not None and set(prior.parts) == {"verb", "adverb"} and "thesaurus" in prior.chosen_on
-    assert rprae_rt.act("press red quickly").drawn == ("press",)  # press: outside Table I, read as a verb
-    assert rprae_rt.act("shove red quickly").drawn == ()  # every Table I word was trained on
+    words, parts = ["press", "red", "quickly"], ["verb", "adjective", "adverb"]
+    assert m._drawn(m._embed(words), words, parts)[1] == [0]  # in evaluation (act_batch): press, outside Table I
+    press = rprae_rt.act("press red quickly")
+    assert press.drawn == () and press.grounding[0].nearest in m.manifest.trained_words  # act(): as it was read
 
 
-def test_a_weakly_grounded_word_is_refused_with_its_best_guesses_unless_not_strict():
-    threshold = default.model().manifest.refusal.threshold
+@pytest.fixture(scope="module")
+def by_embeddings(tmp_path_factory):
+    """The default bundle without its lexicon: words outside the synonym table grounded by embeddings alone."""
+    return rprae_rt.load(bundles.without_lexicon(tmp_path_factory.mktemp("b") / "b"))
+
+
+def test_a_weakly_grounded_word_is_refused_with_its_best_guesses_unless_not_strict(by_embeddings):
+    threshold = by_embeddings.manifest.refusal.threshold
     with pytest.raises(ValueError, match=r"'push vermilion fast' is refused: .* read 'vermilion' at similarity 0\.5"):
-        rprae_rt.act("push vermilion fast", scene=("red", "green"))
-    guessed = rprae_rt.act("push vermilion fast", scene=("red", "green"), strict=False)
+        by_embeddings.act("push vermilion fast", scene=("red", "green"))
+    guessed = by_embeddings.act("push vermilion fast", scene=("red", "green"), strict=False)
     vermilion = guessed.grounding[1]
     assert vermilion.similarity < threshold and vermilion.guesses[0] == (vermilion.nearest, vermilion.similarity)
     assert len({default.model().manifest.groups[w] for w, _ in vermilion.guesses}) == 3
     assert rprae_rt.act("shove reddish swiftly", scene=("red", "green")).words[1] == "reddish"  # Table I: never weak
 
 
-def test_words_whose_nearest_give_a_part_twice_take_the_parts_the_command_leaves_them():
+def test_words_whose_nearest_give_a_part_twice_take_the_parts_the_command_leaves_them(by_embeddings):
     # nudge and gently are both nearest a colour ('tawny'); the command's verb and adverb are missing
     with pytest.raises(ValueError, match=r"'nudge red gently' is refused: .* read 'nudge' at similarity 0\.[0-4]"):
-        rprae_rt.act("nudge red gently", scene=("red", "green"))
-    guessed = rprae_rt.act("nudge red gently", scene=("red", "green"), strict=False)
+        by_embeddings.act("nudge red gently", scene=("red", "green"))
+    guessed = by_embeddings.act("nudge red gently", scene=("red", "green"), strict=False)
     assert [(g.word, g.part_of_speech, g.assigned) for g in guessed.grounding] == [
         ("nudge", "verb", True),
         ("red", "adjective", False),
@@ -84,9 +94,15 @@ def test_words_whose_nearest_give_a_part_twice_take_the_parts_the_command_leaves
     with pytest.raises(
         ValueError,
         match=r"gives 2 words for the verb \('push' and 'pull'\).* 'nudge' -> adjective yellow "
-        r"\(nearest trained word 'tawny', similarity 0\.[5-9]",
+        r"\(embeddings: nearest trained word 'tawny', similarity 0\.[5-9]",
     ):
-        rprae_rt.act("push pull nudge", scene=("red", "green"), strict=False)  # a table word keeps its part
+        by_embeddings.act("push pull nudge", scene=("red", "green"), strict=False)  # a table word keeps its part
+
+
+def test_the_lexicon_grounds_what_the_embeddings_misread(by_embeddings):
+    assert by_embeddings.ground("nudge")[0].group != "push"
+    (nudge,) = default.model().ground("nudge")
+    assert (nudge.group, nudge.source) == ("push", "thesaurus")
 
 
 VERBS, SPEEDS = ("push", "pull", "slide"), ("slowly", "fast")

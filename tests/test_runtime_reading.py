@@ -119,8 +119,8 @@ def test_a_missing_or_doubled_part_of_speech_is_refused_saying_how_each_word_rea
     doubled = [g("push", "push", "verb"), g("red", "red", "adjective"), g("maroon", "fast", "adverb", in_table=False)]
     with pytest.raises(
         ValueError,
-        match=r"gives 2 words for the adverb \('fast' and 'maroon'\).*'maroon' -> adverb fast \(nearest "
-        r"trained word 'tug', similarity 0.41\)",
+        match=r"gives 2 words for the adverb \('fast' and 'maroon'\).*'maroon' -> adverb fast \(embeddings: "
+        r"nearest trained word 'tug', similarity 0.41\)",
     ):
         reading.assign([*doubled, g("fast", "fast", "adverb")][::-1], PARTS, "fast maroon red push")
     with pytest.raises(ValueError, match="gives no verb and no adjective and no adverb. Read: no word that carries"):

@@ -31,15 +31,18 @@ def test_every_thesaurus_word_has_a_vector(model):
     words = [w for group in THESAURUS.values() for w in group]
     outside = [w for w in words if w not in model.manifest.words]
     assert outside, "the table holds every thesaurus word: this test would not exercise the encoder"
+    vectors = model._embed(words)
+    assert vectors.shape == (len(words), model.manifest.embedding_dim) and np.isfinite(vectors).all()
     grounding = model.ground(" ".join(words))
     assert [g.word for g in grounding] == words
-    assert [g.word for g in grounding if g.encoded] == outside
+    by_embeddings = [g.word for g in grounding if g.source == "embeddings"]
+    assert [g.word for g in grounding if g.encoded] == [w for w in outside if w in by_embeddings]
 
 
 def test_a_command_with_a_word_outside_the_table_acts_and_says_so(model):
-    a = rprae_rt.act("push red unhurriedly")
+    a = rprae_rt.act("push red gingerly", strict=False)  # a word neither the table nor the lexicon holds
     assert a.joints.shape == (a.steps, 10) and np.isfinite(a.joints).all()
     assert [g.encoded for g in a.grounding] == [False, False, True]
     assert "embedded by the word encoder" in a.grounding[2].why()
-    again = rprae_rt.load(rprae_rt.DEFAULT_BUNDLE).act("push red unhurriedly")  # a fresh encoder, nothing cached
+    again = rprae_rt.load(rprae_rt.DEFAULT_BUNDLE).act("push red gingerly", strict=False)  # a fresh encoder
     assert again.joints.tobytes() == a.joints.tobytes()

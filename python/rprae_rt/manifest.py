@@ -21,6 +21,7 @@ _SHA256 = re.compile(r"[0-9a-f]{64}")
 _OPTIONAL = (
     "object_nouns",
     "word_encoder",
+    "lexicon",
     "refusal",
     "neighbour_prior",
     "training",
@@ -53,6 +54,23 @@ class WordEncoder:
             if name not in files:
                 raise ManifestError(f"word_encoder: {name!r} is not one of the files")
         return w
+
+
+@dataclass(frozen=True)
+class Lexicon:
+    """A table of words outside the synonym table grounded by lexicons at export (rprae_rt.lexicon)."""
+
+    table: str  # gzip-compressed JSON, one of the files
+    source: str  # the lexicons, where they came from and their licences, in words
+
+    @classmethod
+    def from_dict(cls, d: Any, files: dict[str, str]) -> Lexicon:
+        if not isinstance(d, dict) or set(d) != set(cls.__dataclass_fields__):
+            raise ManifestError(f"lexicon must be an object with table and source, got {_short(d)}")
+        lexicon = cls(_string(d["table"], "lexicon.table"), _string(d["source"], "lexicon.source"))
+        if lexicon.table not in files:
+            raise ManifestError(f"lexicon: {lexicon.table!r} is not one of the files")
+        return lexicon
 
 
 @dataclass(frozen=True)
@@ -127,6 +145,7 @@ class Manifest:
     initial_posture: list[float]  # (10,) normalized joint angles
     object_nouns: list[str] = field(default_factory=list)  # what a command may call the object; ignored in reading
     word_encoder: WordEncoder | None = None  # without one, a command may only use the words of the table
+    lexicon: Lexicon | None = None  # without one, a word outside the table is grounded by its embedding alone
     refusal: Refusal | None = None  # without one, act() acts on any grounding
     neighbour_prior: NeighbourPrior | None = None  # without one, untrained words are acted as embedded
     training: dict[str, Any] = field(default_factory=dict)
@@ -179,6 +198,7 @@ class Manifest:
             initial_posture=_floats(d, "initial_posture", N_JOINTS),
             object_nouns=_strings(d, "object_nouns", unique=True, empty=True) if "object_nouns" in d else [],
             word_encoder=None if d.get("word_encoder") is None else WordEncoder.from_dict(d["word_encoder"], files),
+            lexicon=None if d.get("lexicon") is None else Lexicon.from_dict(d["lexicon"], files),
             refusal=None if d.get("refusal") is None else Refusal.from_dict(d["refusal"]),
             neighbour_prior=None
             if d.get("neighbour_prior") is None

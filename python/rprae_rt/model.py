@@ -19,7 +19,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from rprae_rt import _arrays, _native, action_decoder, graphs, neighbour_prior, reading, separation
+from rprae_rt import _arrays, _native, action_decoder, graphs, lexicon, neighbour_prior, reading, separation
 from rprae_rt._arrays import unit_rows
 from rprae_rt.bundle import GRAPHS, Bundle, read
 from rprae_rt.manifest import N_JOINTS, NORMALIZED_BOUND, NeighbourPrior
@@ -82,6 +82,7 @@ class Model:
         self._slots = list(m.parts_of_speech)
         self._ignorable = reading.ignorable(m.object_nouns)
         self._reads_as = {w: (g, m.part_of_speech(g)) for w, g in m.groups.items()}  # word -> (group, part of speech)
+        self._lexicon = None if m.lexicon is None else self._read_lexicon(m.lexicon.table)
         self.neighbour_prior: NeighbourPrior | None = m.neighbour_prior
         pretrained = self._embed(self._trained)
         self._pretrained = pretrained
@@ -92,6 +93,10 @@ class Model:
         trained = self._retrofit(pretrained)
         self._centre = trained.mean(axis=0)  # the direction every retrofitted word shares
         self._trained_unit = unit_rows(trained - self._centre)
+
+    def _read_lexicon(self, name: str) -> lexicon.Table:
+        m = self.manifest
+        return lexicon.Table.from_bytes(self.bundle.verified(name), name, {w: m.groups[w] for w in m.trained_words})
 
     def _probe(self, decoder: bytes) -> None:
         """Run each graph once on the bundle's own inputs and check what comes back against the manifest, so
@@ -140,15 +145,25 @@ class Model:
             for w in found:
                 self._known.move_to_end(w)
         new = [w for w in dict.fromkeys(words) if w not in found]
+        answered = {w: e for w in new if w not in self._reads_as and (e := self._answer(w)) is not None}
         if new:
-            pretrained = self._embed(new)
+            pretrained = self._embed([_acts_as(answered.get(w)) or w for w in new])
             embedded = self._retrofit(pretrained)
-            found.update(zip(new, map(_Word, pretrained, embedded, self._ground(new, embedded))))
+            grounded = self._ground(new, embedded, answered)
+            found.update(zip(new, map(_Word, pretrained, embedded, grounded)))
             with self._known_lock:
                 self._known.update((w, found[w]) for w in new)
                 while len(self._known) > KNOWN_WORDS:
                     self._known.popitem(last=False)
         return [found[w] for w in words]
+
+    @property
+    def lexicon(self) -> lexicon.Table | None:
+        """The bundle's lexicon table (rprae_rt.lexicon), or None when it has none."""
+        return self._lexicon
+
+    def _answer(self, word: str) -> lexicon.Entry | None:
+        return None if self._lexicon is None else self._lexicon.get(word)
 
     def _drawn(self, vectors: np.ndarray, words: Sequence[str], parts: Sequence[str]) -> tuple[np.ndarray, list[int]]:
         """Pre-trained vectors (N, E) of `words` (each of part of speech `parts[i]`) with the untrained ones drawn
@@ -207,7 +222,10 @@ class Model:
         if command:
             reading.bounded(text)
         kept, ignored = reading.content(reading.words(text), self._ignorable, text)
-        unknown = list(dict.fromkeys(w for w in kept if w not in self._index))
+        unknown = list(dict.fromkeys(w for w in kept if w not in self._index and _acts_as(self._answer(w)) is None))
+        refusals = [(w, e.evidence) for w in unknown if (e := self._answer(w)) is not None]
+        if refusals and self.manifest.word_encoder is None:
+            raise ValueError(f"{text!r} is refused: {refusals[0][0]!r}: {refusals[0][1]}")
         if unknown and self.manifest.word_encoder is None:
             more = f" and {len(unknown) - 5} more" if len(unknown) > 5 else ""
             named = ", ".join(repr(w) for w in unknown[:5])
@@ -254,16 +272,42 @@ class Model:
             for space, vectors in (("pre-trained", pretrained), ("retrofitted", self._retrofit(pretrained)))
         }
 
-    def _ground(self, words: list[str], embedded: np.ndarray) -> tuple[Grounding, ...]:
+    def _ground(
+        self, words: list[str], embedded: np.ndarray, answered: dict[str, lexicon.Entry]
+    ) -> tuple[Grounding, ...]:
+        """Each word's grounding: the synonym table's, else the lexicon's (`answered`; `embedded` is then the
+        vector of the trained word it is acted as), else its embedding's nearest trained word."""
         sims = unit_rows(embedded - self._centre) @ self._trained_unit.T
         out = []
         for w, s in zip(words, sims):
             nearest = self._trained[int(s.argmax())]
+            entry = answered.get(w)
+            if entry is not None and entry.group is not None and entry.acts_as is not None:
+                group, pos = entry.group, self.manifest.part_of_speech(entry.group)
+                out.append(
+                    Grounding(w, group, pos, entry.acts_as, 1.0, False, source=entry.source, evidence=entry.evidence)
+                )
+                continue
             group, pos = self._reads_as.get(w) or self._reads_as[nearest]
             table_word = w in self._reads_as  # its group is known: no guesses needed
             guesses, by_part = ((), ()) if table_word else (self._guesses(s), self._by_part(s))
+            source = reading.TABLE if table_word else reading.EMBEDDINGS
+            refused = "" if entry is None else entry.evidence
+            encoded = w not in self._index
             out.append(
-                Grounding(w, group, pos, nearest, float(s.max()), table_word, w not in self._index, guesses, by_part)
+                Grounding(
+                    w,
+                    group,
+                    pos,
+                    nearest,
+                    float(s.max()),
+                    table_word,
+                    encoded,
+                    guesses,
+                    by_part,
+                    source=source,
+                    refused=refused,
+                )
             )
         return tuple(out)
 
@@ -294,8 +338,10 @@ class Model:
         scene = _colors(scene)
         image = self._image(scene)
         words, ignored = self._read(text, command=True)
-        read = dict(zip(words, self._words(words)))
-        roles = reading.assign([read[w].grounding for w in words], self._slots, text)
+        grounding = [w.grounding for w in self._words(words)]
+        if strict:
+            reading.refuse_other_kinds(grounding, text)
+        roles = reading.assign(grounding, self._slots, text)
         if strict and self.manifest.refusal is not None:
             reading.refuse_weak(roles, self.manifest.refusal.threshold, text)
         if isinstance(scene, tuple) and isinstance(scene[0], str):
@@ -304,14 +350,16 @@ class Model:
                 raise ValueError(
                     f"{color.word!r} reads as {color.group}, which is not in the scene ({scene[0]}, {scene[1]})"
                 )
-        acted = tuple(g.word for g in roles)
-        # the prior acts on the words as read: their grounding and refusal are of the undrawn vectors
-        pretrained = np.stack([read[w].pretrained for w in acted])
-        vectors, drawn = self._drawn(pretrained, acted, [g.part_of_speech for g in roles])
-        embedded = self._retrofit(vectors) if drawn else np.stack([read[w].embedded for w in acted])
+        # a word outside the synonym table is acted as the trained word it was read as, so that what the reading
+        # says is what the robot does; the table's untrained words act from their own vector (and the prior)
+        acted = [g.word if g.in_table else g.nearest for g in roles]
+        known = self._words(acted)
+        vectors, drawn = self._drawn(np.stack([w.pretrained for w in known]), acted, [g.part_of_speech for g in roles])
+        embedded = self._retrofit(vectors) if drawn else np.stack([w.embedded for w in known])
         sequence = np.concatenate([self._bos_embedded[None], embedded])
         joints = self._generate(sequence[None], image[None], self._start[None])[0]
-        return Action(joints, len(joints), acted, roles, tuple(ignored), tuple(acted[k] for k in drawn))
+        said = tuple(g.word for g in roles)
+        return Action(joints, len(joints), said, roles, tuple(ignored), tuple(said[k] for k in drawn))
 
     def act_batch(self, commands: Sequence[Sequence[str]], images: np.ndarray, starts: np.ndarray) -> list[np.ndarray]:
         """B commands (one word per part of speech each, in command order), initial images (B, 10), initial
@@ -402,6 +450,11 @@ class Model:
         padded, lengths = _arrays.pad(trajectories)
         z = self._run("action_encoder.onnx", joints=padded, image=np.asarray(images, np.float32), lengths=lengths)[0]
         return graphs.shape("action_encoder.onnx", "z", z, (len(trajectories), self._z_dim))
+
+
+def _acts_as(entry: lexicon.Entry | None) -> str | None:
+    """The trained word a lexicon's answer acts a word as (None when it has none or refused the word)."""
+    return None if entry is None else entry.acts_as
 
 
 def _colors(scene: Scene) -> Scene:

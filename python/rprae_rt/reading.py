@@ -55,8 +55,12 @@ CHANGES_MEANING = {
 }
 _MEANING = {w: kind for kind, ws in CHANGES_MEANING.items() for w in ws}
 FUNCTION_WORDS = _function_words() - NEGATIONS - frozenset(_MEANING)
+SKIPPED = FUNCTION_WORDS | NEGATIONS | frozenset(_MEANING)  # words never grounded: ignored, or refusing a command
 MAX_CHARACTERS = 1000  # a spoken command is a sentence; a longer text is refused before it is read
 MAX_LISTED = 8  # words whose reading an error lists
+
+
+TABLE, THESAURUS, WORDNET, EMBEDDINGS = "table", "thesaurus", "wordnet", "embeddings"  # what grounded a word
 
 
 @dataclass(frozen=True)
@@ -64,18 +68,26 @@ class Grounding:
     word: str
     group: str  # the synonym group the word reads as
     part_of_speech: str  # the group's
-    nearest: str  # the nearest word the model was trained on, after retrofitting
-    similarity: float  # cosine to `nearest` once the trained words' mean is removed, in [-1, 1]
+    nearest: str  # the trained word it is acted as: its nearest after retrofitting, or the lexicon's
+    similarity: float  # cosine to `nearest` once the trained words' mean is removed, in [-1, 1] (1: acted as it)
     in_table: bool  # the word is one of the bundle's synonym-table words: its group is the table's
     encoded: bool = False  # the word's vector came from the bundle's word encoder: its embeddings table lacks it
     guesses: tuple[tuple[str, float], ...] = ()  # outside the table: the nearest trained word of 3 groups, similarity
     # outside the table: for each part of speech, (part, group, its nearest trained word of that part, similarity)
     by_part: tuple[tuple[str, str, str, float], ...] = ()
     assigned: bool = False  # its part of speech is the one the command's other words leave it, not its nearest's
+    source: str = EMBEDDINGS  # TABLE, THESAURUS or WORDNET (the bundle's lexicon, rprae_rt.lexicon) or EMBEDDINGS
+    evidence: str = ""  # a lexicon's reason, e.g. "thesaurus: linked with leisurely, slowly"
+    refused: str = ""  # the lexicon's reason to refuse the word (another colour or movement), else ""
+
+    @property
+    def fixed(self) -> bool:
+        """Its group is known (the synonym table's or a lexicon's): a command's structure does not move it."""
+        return self.in_table or self.source in (THESAURUS, WORDNET)
 
     def weak(self, threshold: float) -> bool:
-        """Grounded too weakly to act on: outside the synonym table and not at `threshold` (NaN is weak)."""
-        return not self.in_table and not self.similarity >= threshold
+        """Grounded too weakly to act on: by its embedding alone and not at `threshold` (NaN is weak)."""
+        return not self.fixed and not self.similarity >= threshold
 
     def as_part(self, part: str) -> Grounding | None:
         """The word read as `part` (its nearest trained word of that part), or None when by_part lacks it."""
@@ -89,15 +101,21 @@ class Grounding:
 
     def why(self) -> str:
         """How the word was read, e.g. "'crimson' -> red (nearest trained word 'scarlet', similarity 0.62)"."""
+        if self.refused:
+            return f"{self.word!r} -> refused ({self.refused})"
         if self.in_table:
             how = "a word of the synonym table"
+        elif self.fixed:
+            how = f"{self.evidence}; acted as {self.nearest!r}"
         elif self.assigned:
             pos = self.part_of_speech
             how = f"the {pos} the other words leave: nearest trained {pos} {self.nearest!r}"
         else:
-            how = f"nearest trained word {self.nearest!r}"
+            how = f"embeddings: nearest trained word {self.nearest!r}"
+        if not self.fixed or self.in_table:
+            how += f", similarity {self.similarity:.2f}"
         source = ", embedded by the word encoder" if self.encoded else ""
-        return f"{self.word!r} -> {self.part_of_speech} {self.group} ({how}, similarity {self.similarity:.2f}{source})"
+        return f"{self.word!r} -> {self.part_of_speech} {self.group} ({how}{source})"
 
 
 def words(text: str) -> list[str]:
@@ -170,22 +188,31 @@ def _refuse(grounding: Sequence[Grounding], by_part: dict[str, list[Grounding]],
 def by_structure(grounding: Sequence[Grounding], parts_of_speech: Sequence[str]) -> tuple[Grounding, ...] | None:
     """A command of exactly one word per part of speech, read so: the table's words keep their part, the
     others take the parts left, in the way of the highest summed similarity (Grounding.by_part); in
-    `parts_of_speech` order. None when the words are not one per part, or the table's words give a part twice."""
+    `parts_of_speech` order. None when the words are not one per part, or the words whose group is known
+    (Grounding.fixed) give a part twice."""
     if len(grounding) != len(parts_of_speech):
         return None
     best: list[Grounding] | None = None
     best_total = -math.inf
     for order in itertools.permutations(parts_of_speech):
-        read = [g if g.part_of_speech == p else None if g.in_table else g.as_part(p) for g, p in zip(grounding, order)]
+        read = [g if g.part_of_speech == p else None if g.fixed else g.as_part(p) for g, p in zip(grounding, order)]
         if any(r is None for r in read):
             continue
         chosen = [r for r in read if r is not None]
-        total = sum(r.similarity for r in chosen if not r.in_table)
+        total = sum(r.similarity for r in chosen if not r.fixed)
         if total > best_total:
             best, best_total = chosen, total
     if best is None:
         return None
     return tuple(next(r for r in best if r.part_of_speech == p) for p in parts_of_speech)
+
+
+def refuse_other_kinds(grounding: Sequence[Grounding], text: str) -> None:
+    """ValueError naming each word the bundle's lexicon refuses (a colour or movement that is not the bundle's)."""
+    refused = [g for g in grounding if g.refused]
+    if refused:
+        said = "; ".join(f"{g.word!r}: {g.refused}" for g in refused[:MAX_LISTED])
+        raise ValueError(f"{text!r} is refused: {said}; act(..., strict=False) acts on the embeddings' nearest guess")
 
 
 def refuse_weak(roles: Sequence[Grounding], threshold: float, text: str) -> None:
@@ -199,8 +226,8 @@ def refuse_weak(roles: Sequence[Grounding], threshold: float, text: str) -> None
             for g in weak
         )
         raise ValueError(
-            f"{text!r} is refused: the bundle acts on a word outside its synonym table only from similarity "
-            f"{threshold:.2f}, and read {said}; act(..., strict=False) acts on the nearest guess"
+            f"{text!r} is refused: the bundle acts on a word that its synonym table and lexicon lack only from "
+            f"similarity {threshold:.2f}, and read {said}; act(..., strict=False) acts on the nearest guess"
         )
 
 

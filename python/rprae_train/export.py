@@ -32,10 +32,11 @@ import numpy as np
 import torch
 from torch import nn
 
-from rprae_rt import nao
+from rprae_rt import nao, reading
 from rprae_rt._files import atomic, write_text
 from rprae_rt.bundle import GRAPHS, read_manifest, sha256
 from rprae_rt.manifest import FORMAT_VERSION, Manifest, WordEncoder
+from rprae_rt.manifest import Lexicon as LexiconEntry
 from rprae_rt.nao import Recording
 from rprae_train import checkpoint, word_encoder
 from rprae_train.embeddings import Embeddings, frequent_words
@@ -310,6 +311,32 @@ def add_word_encoder(bundle: Path, emb: Embeddings, n_frequent: int | None = Non
     files = {**manifest.files, **{n: sha256(bundle / n) for n in ("embeddings.npy", encoded.graph, encoded.tokenizer)}}
     write_manifest(path, dataclasses.replace(manifest, files=files, words=words, word_encoder=encoded))
     return path
+
+
+LEXICON = "lexicon.json.gz"
+LEXICON_FORMS = 100_000  # GloVe's most frequent words, beside the lexicons' own entries: their inflections
+
+
+def add_lexicon(bundle: Path) -> tuple[Path, int]:
+    """Give the bundle folder `bundle` a lexicon table (rprae_train.lexicon) built from its trained words;
+    returns the manifest's path and how many words the table answers. Written table first, manifest last."""
+    from rprae_train import embeddings, lexicon
+
+    path = bundle / "manifest.json"
+    manifest = read_manifest(path)
+    groups = {w: manifest.groups[w] for w in manifest.trained_words}
+    parts = {g: p for p, gs in manifest.parts_of_speech.items() for g in gs}
+    vocabulary = lexicon.Vocabulary(groups, parts)
+    moby, wordnet = lexicon.Moby.load(), lexicon.WordNet()
+    forms = lexicon.candidate_forms(moby, wordnet, frequent_words(embeddings.glove_6b_50d(), LEXICON_FORMS))
+    forms = [w for w in forms if w not in reading.SKIPPED and w not in manifest.object_nouns]
+    table = lexicon.Lexicon(vocabulary, moby, wordnet).table(forms)
+    with atomic(bundle / LEXICON) as tmp:
+        tmp.write_bytes(lexicon.encode(table, vocabulary))
+    entry = LexiconEntry(LEXICON, lexicon.environment_note())
+    files = {**manifest.files, LEXICON: sha256(bundle / LEXICON)}
+    write_manifest(path, dataclasses.replace(manifest, files=files, lexicon=entry))
+    return path, len(table)
 
 
 def add_evaluation(manifest_path: Path, sequences: list[Recording]) -> dict[str, Any]:

@@ -1,0 +1,104 @@
+"""How the lexicons ground words no model was trained on: right / wrong / refused, each source on lists it
+did not make (rprae_train.lexicon).
+
+    python docs/reproduction/experiments/lexicon_grounding.py > docs/reproduction/experiments/lexicon-grounding.txt
+
+Lists: tests/data/thesaurus.json (made from WordNet: judged with the thesaurus alone, and with both),
+tests/data/moby_list.json (made from the Moby thesaurus: judged with WordNet alone, and with both) against
+Table I's 40 trained words; and the five folds' held-out Table I words against each fold's 32 trained ones
+(Table I overlaps the thesaurus: 120 of its 160 same-group pairs are direct Moby links). A word the lexicons
+leave unanswered counts as refused under "lexicons"; under "then embeddings" it takes the group of its
+nearest trained word in MiniLM's pre-trained space, as the default bundle embeds it (centred cosine, no
+threshold: the bundle's own applies to its retrofitted vectors and is measured with the commands,
+`rprae synonyms`).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterable
+from pathlib import Path
+
+import numpy as np
+
+import rprae_rt
+from rprae_rt._arrays import unit_rows
+from rprae_train import lexicon
+from rprae_train.synonyms import GROUPS, N_SETS, PARTS_OF_SPEECH, WORDS, group_of, word_set
+
+DATA = Path(__file__).resolve().parents[3] / "tests" / "data"
+PARTS = {g: p for p, gs in PARTS_OF_SPEECH.items() for g in gs}
+BOTH = lexicon.SOURCES
+
+
+def listed(name: str) -> list[tuple[str, str]]:
+    groups = json.loads((DATA / name).read_text())["groups"]
+    return [(w, g) for g in GROUPS for w in groups.get(g, [])]
+
+
+def nearest_groups(words: list[str], trained: list[str], model: rprae_rt.Model) -> list[str]:
+    vectors = model._embed([*trained, *words])  # the bundle's table, and its word encoder for the words it lacks
+    centre = vectors[: len(trained)].mean(axis=0)
+    unit = unit_rows(vectors - centre)
+    sims = unit[len(trained) :] @ unit[: len(trained)].T
+    return [group_of(trained[int(k)]) for k in np.argmax(sims, axis=1)]
+
+
+def judge(
+    pairs: list[tuple[str, str]], trained: Iterable[str], sources: tuple[str, ...], fallback: list[str] | None
+) -> tuple[int, int, int, list[str]]:
+    trained = sorted(trained)
+    lex = lexicon.Lexicon(lexicon.Vocabulary({w: group_of(w) for w in trained}, PARTS), MOBY, WORDNET, sources)
+    right = wrong = refused = 0
+    missed = []
+    for k, (word, group) in enumerate(pairs):
+        said = lex.ground(word)
+        read = said.group if said is not None else fallback[k] if fallback is not None else None
+        if read == group:
+            right += 1
+            continue
+        if read is None:
+            refused += 1
+        else:
+            wrong += 1
+        missed.append(f"{word} ({group}: {read or 'refused'})")
+    return right, wrong, refused, missed
+
+
+def row(name: str, sources: tuple[str, ...], results: list[tuple[int, int, int, list[str]]]) -> str:
+    right, wrong, refused = (sum(r[i] for r in results) for i in range(3))
+    n = right + wrong + refused
+    missed = "; ".join(m for r in results for m in r[3])
+    return (
+        f"| {name} | {' + '.join(sources)} | {n} | {right / n:.1%} | {wrong / n:.1%} | {refused / n:.1%} | {missed} |"
+    )
+
+
+def main() -> None:
+    table = rprae_rt.load(rprae_rt.DEFAULT_BUNDLE)
+    print("python docs/reproduction/experiments/lexicon_grounding.py (rprae_train.lexicon; the default bundle's")
+    print("word vectors for 'then embeddings')")
+    print()
+    print("| list | lexicons | words | right | wrong | refused | missed (group: read as) |")
+    print("|---|---|---|---|---|---|---|")
+    for name, alone in (("thesaurus.json", (lexicon.THESAURUS,)), ("moby_list.json", (lexicon.WORDNET,))):
+        pairs = listed(name)
+        fallback = nearest_groups([w for w, _ in pairs], list(WORDS), table)
+        for sources, back in ((alone, None), (BOTH, None), (BOTH, fallback)):
+            label = name + (", then embeddings" if back else "")
+            print(row(label, sources, [judge(pairs, WORDS, sources, back)]))
+    folds = []
+    for k in range(1, N_SETS + 1):
+        held = sorted(word_set(k))
+        trained = [w for w in WORDS if w not in held]
+        folds.append(([(w, group_of(w)) for w in held], trained, nearest_groups(held, trained, table)))
+    for sources in ((lexicon.THESAURUS,), (lexicon.WORDNET,), BOTH):
+        print(row("folds' held-out words", sources, [judge(p, t, sources, None) for p, t, _ in folds]))
+    print(row("folds' held-out words, then embeddings", BOTH, [judge(p, t, BOTH, f) for p, t, f in folds]))
+
+
+MOBY = lexicon.Moby.load()
+WORDNET = lexicon.WordNet()
+
+if __name__ == "__main__":
+    main()
