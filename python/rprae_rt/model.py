@@ -19,9 +19,10 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from rprae_rt import _arrays, _native, action_decoder, graphs, lexicon, neighbour_prior, reading, separation
+from rprae_rt import _arrays, _native, action_decoder, graphs, neighbour_prior, reading, separation
 from rprae_rt._arrays import unit_rows
 from rprae_rt.bundle import GRAPHS, Bundle, read
+from rprae_rt.lexicon import Entry, Table
 from rprae_rt.manifest import N_JOINTS, NORMALIZED_BOUND, NeighbourPrior
 from rprae_rt.reading import Grounding
 from rprae_rt.word_encoder import WordEncoder
@@ -94,9 +95,9 @@ class Model:
         self._centre = trained.mean(axis=0)  # the direction every retrofitted word shares
         self._trained_unit = unit_rows(trained - self._centre)
 
-    def _read_lexicon(self, name: str) -> lexicon.Table:
+    def _read_lexicon(self, name: str) -> Table:
         m = self.manifest
-        return lexicon.Table.from_bytes(self.bundle.verified(name), name, {w: m.groups[w] for w in m.trained_words})
+        return Table.from_bytes(self.bundle.verified(name), name, {w: m.groups[w] for w in m.trained_words})
 
     def _probe(self, decoder: bytes) -> None:
         """Run each graph once on the bundle's own inputs and check what comes back against the manifest, so
@@ -158,11 +159,11 @@ class Model:
         return [found[w] for w in words]
 
     @property
-    def lexicon(self) -> lexicon.Table | None:
+    def lexicon(self) -> Table | None:
         """The bundle's lexicon table (rprae_rt.lexicon), or None when it has none."""
         return self._lexicon
 
-    def _answer(self, word: str) -> lexicon.Entry | None:
+    def _answer(self, word: str) -> Entry | None:
         return None if self._lexicon is None else self._lexicon.get(word)
 
     def _drawn(self, vectors: np.ndarray, words: Sequence[str], parts: Sequence[str]) -> tuple[np.ndarray, list[int]]:
@@ -272,9 +273,7 @@ class Model:
             for space, vectors in (("pre-trained", pretrained), ("retrofitted", self._retrofit(pretrained)))
         }
 
-    def _ground(
-        self, words: list[str], embedded: np.ndarray, answered: dict[str, lexicon.Entry]
-    ) -> tuple[Grounding, ...]:
+    def _ground(self, words: list[str], embedded: np.ndarray, answered: dict[str, Entry]) -> tuple[Grounding, ...]:
         """Each word's grounding: the synonym table's, else the lexicon's (`answered`; `embedded` is then the
         vector of the trained word it is acted as), else its embedding's nearest trained word."""
         sims = unit_rows(embedded - self._centre) @ self._trained_unit.T
@@ -452,7 +451,7 @@ class Model:
         return graphs.shape("action_encoder.onnx", "z", z, (len(trajectories), self._z_dim))
 
 
-def _acts_as(entry: lexicon.Entry | None) -> str | None:
+def _acts_as(entry: Entry | None) -> str | None:
     """The trained word a lexicon's answer acts a word as (None when it has none or refused the word)."""
     return None if entry is None else entry.acts_as
 
