@@ -232,7 +232,7 @@ def test_the_table_beside_a_word_encoder_keeps_its_byte_budget_whatever_the_dime
     assert export.table_words(dim, encoder=False) == export.TABLE_WORDS
 
 
-def test_a_bundle_given_a_lexicon_grounds_its_held_out_words_through_its_trained_ones(tiny_bundle, tmp_path):
+def test_a_bundle_given_a_lexicon_grounds_words_outside_its_table_through_its_trained_ones(tiny_bundle, tmp_path):
     import shutil
 
     import rprae_rt
@@ -240,13 +240,14 @@ def test_a_bundle_given_a_lexicon_grounds_its_held_out_words_through_its_trained
     copy = tmp_path / "bundle"
     shutil.copytree(tiny_bundle[1], copy)
     before = json.loads((copy / "manifest.json").read_text())["files"]
-    manifest, answered = export.add_lexicon(copy)
+    manifest, counts = export.add_lexicon(copy)
     after = json.loads(manifest.read_text())
-    assert answered > 1000 and after["lexicon"]["table"] == export.LEXICON and "WordNet" in after["lexicon"]["source"]
+    assert counts["grounded"] > 500 and counts["refused"] > 500
+    assert after["lexicon"]["table"] == export.LEXICON and "WordNet" in after["lexicon"]["source"]
     assert {k: v for k, v in after["files"].items() if k != export.LEXICON} == before  # nothing else rewritten
     model = rprae_rt.load(copy)
     trained = set(after["trained_words"])
-    shove, nudge = model.ground("shove nudge")  # fold 2 held shove out: the lexicon reads it from push's words
-    assert shove.in_table and nudge.source == "thesaurus" and nudge.group == "push" and nudge.nearest in trained
-    assert model.lexicon is not None and "shove" in model.lexicon.words()  # a held-out word is answered too
-    assert model.lexicon.get("shove").acts_as in trained
+    nudge, blue = model.ground("nudge blue")  # fold 2 holds shove out: nudge is read from push's other words
+    assert nudge.source == "thesaurus" and nudge.group == "push" and nudge.nearest in trained - {"shove"}
+    assert blue.refused and "chromatic color" in blue.refused
+    assert model.lexicon is not None and not set(model.lexicon.words()) & set(after["groups"])  # the table's own

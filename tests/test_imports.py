@@ -18,6 +18,8 @@ RUNTIME = [
     "rprae_rt.bundle",
     "rprae_rt.model",
     "rprae_rt.manifest",
+    "rprae_rt.lexicon",
+    "rprae_rt.reading",
 ]
 
 

@@ -37,7 +37,12 @@ def test_a_table_maps_a_word_to_its_group_and_the_trained_word_it_is_acted_as():
         (b"not gzip", "not a gzip-compressed JSON"),
         (gzip.compress(b"[1, 2]"), "a lexicon table is a JSON object"),
         (gzip.compress(b'{"format": 1, "format": 2}'), "key 'format' appears twice"),
-        (table_bytes({}, format=2), "format 2"),
+        (table_bytes({}, format=2), "a lexicon table of format 2; this runtime reads format 1"),
+        (table_bytes({}, format=True), "of format True"),
+        (gzip.compress(b'{"format": 1, "groups": "push", "trained": [], "sources": []}'), "groups must be a list"),
+        (table_bytes({}, sources=["embeddings"]), "sources are some of thesaurus, wordnet"),
+        (table_bytes({})[:-6], "truncated, or bytes after its end"),
+        (table_bytes({}) + b"junk", "truncated, or bytes after its end"),
         (table_bytes({"nudge": [9, 0, 2, "x"]}), "'nudge' must be a lower-case word"),
         (table_bytes({"nudge": [1, 0, 2, ""]}), "'nudge' must be"),
         (table_bytes({"nudge": [1, 5, 2, "x"]}), "'nudge' must be"),
@@ -59,8 +64,7 @@ def test_a_bad_table_is_refused_naming_the_file_and_the_entry(data, message):
 @pytest.fixture(scope="module")
 def default():
     m = rprae_rt.load(rprae_rt.DEFAULT_BUNDLE)
-    if m.manifest.lexicon is None:
-        pytest.skip("the default bundle carries no lexicon")
+    assert m.manifest.lexicon is not None and m.lexicon is not None, "the default bundle carries a lexicon"
     return m
 
 
@@ -72,15 +76,22 @@ def test_the_default_bundle_grounds_ordinary_synonyms_through_its_lexicon(defaul
     assert "acted as" in nudge.why() and nudge.evidence in nudge.why()
 
 
-def test_a_word_grounded_by_the_lexicon_is_acted_as_its_trained_word(default):
+def test_a_word_grounded_by_the_lexicon_is_acted_as_its_trained_word(default, tmp_path):
     a = default.act("nudge crimson sluggishly")
+    assert {g.source for g in a.grounding} <= {"thesaurus", "wordnet"}
     as_trained = default.act(" ".join(g.nearest for g in a.grounding))
     np.testing.assert_array_equal(a.joints, as_trained.joints)
+    without = rprae_rt.load(bundles.without_lexicon(tmp_path / "b"))  # the embeddings read nudge otherwise
+    assert without.ground("nudge")[0].group != "push"
 
 
 def test_inflections_read_as_their_lemma(default):
     pushed, slid = default.ground("pushed slid")
     assert (pushed.group, slid.group) == ("push", "slide") and "form of" in pushed.evidence
+
+
+def test_unrelated_words_and_other_senses_of_a_trained_word_are_not_grounded_by_the_lexicon(default):
+    assert all(default.lexicon.get(w) is None for w in ("crime", "horde", "abstinence", "fasting", "banana"))
 
 
 @pytest.mark.parametrize("text, word", [("push blue fast", "blue"), ("lift red fast", "lift")])
@@ -99,8 +110,6 @@ def test_without_strict_a_refused_word_is_guessed_from_its_embedding(default):
 
 def test_a_lexicon_file_changed_after_its_checksum_is_refused(tmp_path):
     b = bundles.copy(tmp_path / "b")
-    if json.loads((b / "manifest.json").read_text()).get("lexicon") is None:
-        pytest.skip("the default bundle carries no lexicon")
     (b / "lexicon.json.gz").write_bytes(table_bytes({}))
     with pytest.raises(ValueError, match="lexicon.json.gz"):
         rprae_rt.load(b)
@@ -124,8 +133,9 @@ def test_a_bundle_given_a_lexicon_reads_through_it(tmp_path):
     a = m.act("nudge red fast")
     assert a.grounding[0].group == "push" and a.grounding[0].nearest == "shove"
     np.testing.assert_array_equal(a.joints, m.act("shove red fast").joints)
-    with pytest.raises(ValueError, match="'azure': a colour this bundle lacks"):
-        m.act("push azure fast")
+    assert m.pretrained_nearest("nudge") == ("shove",)  # without a word encoder: its vector is shove's
+    with pytest.raises(ValueError, match="'azure': a colour this bundle lacks; and the bundle, without a word enc"):
+        m.act("push azure fast", strict=False)
 
 
 def _small_table() -> bytes:

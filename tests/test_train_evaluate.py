@@ -268,3 +268,32 @@ def test_a_neighbour_prior_draws_the_held_out_rows_only_and_is_recorded(tmp_path
     result = evaluate.checkpoint_report(tmp_path / "c.pt", nao.load(root), neighbour_prior.parse("adverb=0.5/0.1", "x"))
     assert result["neighbour_prior"] == {"parts": {"adverb": {"share": 0.5, "temperature": 0.1}}, "chosen_on": "x"}
     assert "neighbour_prior" not in evaluate.checkpoint_report(tmp_path / "c.pt", nao.load(root))
+
+
+def test_the_lexicon_acts_each_held_out_word_it_grounds_as_the_trained_word_it_names(tmp_path):
+    import torch
+
+    from rprae_train import checkpoint, config, embeddings, train
+    from rprae_train.synonyms import TOKENS, group_of
+
+    import fake_nao
+
+    root = fake_nao.write(tmp_path / "nao", patterns=(0, 1, 3, 2, 40))
+    emb = embeddings.load(fake_nao.write_embeddings(tmp_path / "emb.txt"))
+    t = train.Trainer(train.Run("prae", config.preset("tiny", model="prae", embed_dim=8), 3, 0, emb), nao.load(root))
+    checkpoint.save(tmp_path / "c.pt", t.state())
+    model, fold = checkpoint.load_model(tmp_path / "c.pt")[0], Fold(3)
+    before = model.token_vectors.clone()
+    grounded = evaluate.ground_held_out(model, fold)
+    assert set(grounded) == set(fold.unseen)
+    acted = {w: g["acts_as"] for w, g in grounded.items() if g["acts_as"] is not None}
+    assert acted and all(a in fold.trained_words for a in acted.values())
+    assert grounded["thrust"]["group"] == "push" and group_of(acted["thrust"]) == "push"
+    for w, a in acted.items():
+        assert torch.equal(model.token_vectors[TOKENS.index(w)], before[TOKENS.index(a)])
+    changed = {TOKENS[i] for i in torch.nonzero((model.token_vectors != before).any(dim=1)).flatten().tolist()}
+    assert changed <= set(acted)  # only the grounded held-out rows move
+    result = evaluate.checkpoint_report(tmp_path / "c.pt", nao.load(root), lexicon=True)
+    assert result["lexicon"] == grounded and "lexicon" not in evaluate.checkpoint_report(
+        tmp_path / "c.pt", nao.load(root)
+    )

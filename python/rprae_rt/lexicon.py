@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from typing import Any
 
 FORMAT = 1
+SOURCES = ("thesaurus", "wordnet")  # what may ground a word in a table (rprae_rt.reading's names)
 MAX_BYTES = 64 << 20  # decompressed: a table of every English word is a few MB
 MAX_EVIDENCE = 300  # characters of one word's evidence
 
@@ -51,15 +52,22 @@ class Table:
         """The table file `name`'s bytes, checked against the bundle's trained words (`group_of`: trained word ->
         its group); ValueError naming the file and the first bad entry."""
         parsed = _parsed(data, name)
+        version = parsed.get("format")
+        if type(version) is not int or version != FORMAT:
+            raise ValueError(f"{name}: a lexicon table of format {version!r:.20}; this runtime reads format {FORMAT}")
         try:
-            names = [_text(g, "a group") for g in parsed["groups"]]
-            words = [_text(w, "a trained word") for w in parsed["trained"]]
-            sources = [_text(s, "a source") for s in parsed["sources"]]
+            names = _texts(parsed["groups"], "groups")
+            words = _texts(parsed["trained"], "trained")
+            sources = _texts(parsed["sources"], "sources")
             raw = parsed["words"]
-            if parsed.get("format") != FORMAT or not isinstance(raw, dict):
-                raise ValueError(f"format {parsed.get('format')!r} (this runtime reads {FORMAT})")
-        except (KeyError, TypeError, ValueError) as e:
-            raise ValueError(f"{name}: not a lexicon table of format {FORMAT} ({e})") from None
+            if not isinstance(raw, dict):
+                raise ValueError(f"words must be an object, got {type(raw).__name__}")
+        except KeyError as e:
+            raise ValueError(f"{name}: a lexicon table needs {e}") from None
+        except ValueError as e:
+            raise ValueError(f"{name}: {e}") from None
+        if not set(sources) <= set(SOURCES):
+            raise ValueError(f"{name}: sources are some of {', '.join(SOURCES)}, got {', '.join(sources):.80}")
         stray = sorted(set(names) - set(group_of.values())) + sorted(set(words) - set(group_of))
         if stray:
             raise ValueError(f"{name}: names {stray[0]!r}, which is not one of the bundle's groups or trained words")
@@ -79,6 +87,8 @@ def _parsed(data: bytes, name: str) -> dict[str, Any]:
         text = inflate.decompress(data, MAX_BYTES)
         if inflate.unconsumed_tail:
             raise ValueError(f"more than {MAX_BYTES} bytes decompressed")
+        if not inflate.eof or inflate.unused_data:
+            raise ValueError("truncated, or bytes after its end")
         parsed = json.loads(text, object_pairs_hook=_unique)
     except (zlib.error, ValueError, RecursionError) as e:
         raise ValueError(f"{name}: not a gzip-compressed JSON lexicon table ({e})") from None
@@ -88,12 +98,18 @@ def _parsed(data: bytes, name: str) -> dict[str, Any]:
 
 
 def _unique(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
-    out = dict(pairs)
-    if len(out) != len(pairs):
-        seen: set[str] = set()
-        twice = next(k for k, _ in pairs if k in seen or seen.add(k))  # type: ignore[func-returns-value]
-        raise ValueError(f"key {twice!r} appears twice")
-    return out
+    seen: set[str] = set()
+    for key, _ in pairs:
+        if key in seen:
+            raise ValueError(f"key {key!r:.40} appears twice")
+        seen.add(key)
+    return dict(pairs)
+
+
+def _texts(v: Any, what: str) -> list[str]:
+    if not isinstance(v, list):
+        raise ValueError(f"{what} must be a list of strings, got {type(v).__name__}")
+    return [_text(x, f"each of {what}") for x in v]
 
 
 def _text(v: Any, what: str) -> str:

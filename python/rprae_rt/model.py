@@ -224,9 +224,12 @@ class Model:
             reading.bounded(text)
         kept, ignored = reading.content(reading.words(text), self._ignorable, text)
         unknown = list(dict.fromkeys(w for w in kept if w not in self._index and _acts_as(self._answer(w)) is None))
-        refusals = [(w, e.evidence) for w in unknown if (e := self._answer(w)) is not None]
+        refusals = [f"{w!r}: {e.evidence}" for w in unknown if (e := self._answer(w)) is not None]
         if refusals and self.manifest.word_encoder is None:
-            raise ValueError(f"{text!r} is refused: {refusals[0][0]!r}: {refusals[0][1]}")
+            raise ValueError(
+                f"{text!r} is refused: {'; '.join(refusals[:5])}; and the bundle, without a word encoder, has no "
+                "embedding to guess from"
+            )
         if unknown and self.manifest.word_encoder is None:
             more = f" and {len(unknown) - 5} more" if len(unknown) > 5 else ""
             named = ", ".join(repr(w) for w in unknown[:5])
@@ -248,7 +251,8 @@ class Model:
         words, _ = self._read(text)
         if not words:
             return ()
-        sims = unit_rows(self._embed(words) - self._pretrained_centre) @ self._pretrained_unit.T
+        vectors = self._embed([_acts_as(self._answer(w)) or w for w in words])  # a lexicon's word: as it is acted
+        sims = unit_rows(vectors - self._pretrained_centre) @ self._pretrained_unit.T
         return tuple(self._trained[int(k)] for k in sims.argmax(axis=1))
 
     def held_out(self) -> tuple[Grounding, ...]:

@@ -69,7 +69,7 @@ class Grounding:
     group: str  # the synonym group the word reads as
     part_of_speech: str  # the group's
     nearest: str  # the trained word it is acted as: its nearest after retrofitting, or the lexicon's
-    similarity: float  # cosine to `nearest` once the trained words' mean is removed, in [-1, 1] (1: acted as it)
+    similarity: float  # cosine to `nearest` once the trained words' mean is removed, in [-1, 1]; 1 for a lexicon's
     in_table: bool  # the word is one of the bundle's synonym-table words: its group is the table's
     encoded: bool = False  # the word's vector came from the bundle's word encoder: its embeddings table lacks it
     guesses: tuple[tuple[str, float], ...] = ()  # outside the table: the nearest trained word of 3 groups, similarity
@@ -102,7 +102,8 @@ class Grounding:
     def why(self) -> str:
         """How the word was read, e.g. "'crimson' -> red (nearest trained word 'scarlet', similarity 0.62)"."""
         if self.refused:
-            return f"{self.word!r} -> refused ({self.refused})"
+            guess = f"{self.part_of_speech} {self.group} by embeddings: nearest trained word {self.nearest!r}"
+            return f"{self.word!r} -> refused ({self.refused}; unless not strict: {guess}, {self.similarity:.2f})"
         if self.in_table:
             how = "a word of the synonym table"
         elif self.fixed:

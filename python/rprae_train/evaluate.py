@@ -271,10 +271,15 @@ def report(agent: Agent, sequences: list[Recording], fold: Fold) -> Evaluation:
 
 
 def checkpoint_report(
-    path: str | os.PathLike[str], sequences: list[Recording], prior: NeighbourPrior | None = None
+    path: str | os.PathLike[str],
+    sequences: list[Recording],
+    prior: NeighbourPrior | None = None,
+    lexicon: bool = False,
 ) -> CheckpointEvaluation:
     """`report` of a checkpoint on its own fold, with `run`: the checkpoint's metadata; with `prior`, its held-out
-    words acted and described through the neighbour prior (recorded in the result; `grounding` reads them undrawn)."""
+    words acted and described through the neighbour prior (recorded in the result; `grounding` reads them undrawn);
+    with `lexicon`, each held-out word the lexicons ground from the fold's trained words (rprae_train.lexicon) is
+    acted as the trained word they name, as a bundle's lexicon has act() do (a method beyond the paper's)."""
     from rprae_train import checkpoint
     from rprae_train.agent import ModelAgent
 
@@ -283,6 +288,7 @@ def checkpoint_report(
     read, collapse = grounding(model, fold), collapsed(model, fold)  # of the words as embedded, before any drawing
     if prior is not None:
         draw_held_out(model, fold, prior)
+    grounded = ground_held_out(model, fold) if lexicon else None
     out = cast(
         CheckpointEvaluation,
         {
@@ -294,6 +300,8 @@ def checkpoint_report(
     )
     if prior is not None:
         out["neighbour_prior"] = asdict(prior)
+    if grounded is not None:
+        out["lexicon"] = grounded
     if meta.environments is not None:
         out["environments"] = meta.environments
     return out
@@ -318,6 +326,30 @@ def draw_held_out(model: RPRAE, fold: Fold, prior: NeighbourPrior) -> None:
     )
     with torch.no_grad():
         model.token_vectors[rows] = torch.from_numpy(drawn)
+
+
+def ground_held_out(model: RPRAE, fold: Fold) -> dict[str, dict[str, str | None]]:
+    """The fold's held-out words grounded by the lexicons from its trained words, and the model's vector of each
+    one they ground replaced, in place, by that of the trained word they name (the trained words' rows are
+    unchanged; a word they refuse or leave unanswered keeps its own). Returns word -> group, acted as, evidence."""
+    import torch
+
+    from rprae_train import lexicon
+    from rprae_train.synonyms import PARTS_OF_SPEECH, TOKENS, group_of
+
+    parts = {g: p for p, gs in PARTS_OF_SPEECH.items() for g in gs}
+    vocabulary = lexicon.Vocabulary({w: group_of(w) for w in fold.trained_words}, parts)
+    lex = lexicon.Lexicon(vocabulary, lexicon.Moby.load(), lexicon.WordNet())
+    out: dict[str, dict[str, str | None]] = {}
+    for word in sorted(fold.unseen):
+        said = lex.ground(word)
+        out[word] = {"group": None, "acts_as": None, "evidence": "unanswered"}
+        if said is not None:
+            out[word] = {"group": said.group, "acts_as": said.acts_as, "evidence": said.evidence}
+        if said is not None and said.acts_as is not None:
+            with torch.no_grad():
+                model.token_vectors[TOKENS.index(word)] = model.token_vectors[TOKENS.index(said.acts_as)]
+    return out
 
 
 def collapsed(model: RPRAE, fold: Fold) -> dict[str, list[float]]:

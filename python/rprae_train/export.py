@@ -25,6 +25,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import warnings
+from collections import Counter
 from pathlib import Path
 from typing import Any
 
@@ -317,9 +318,11 @@ LEXICON = "lexicon.json.gz"
 LEXICON_FORMS = 100_000  # GloVe's most frequent words, beside the lexicons' own entries: their inflections
 
 
-def add_lexicon(bundle: Path) -> tuple[Path, int]:
+def add_lexicon(bundle: Path) -> tuple[Path, Counter[str]]:
     """Give the bundle folder `bundle` a lexicon table (rprae_train.lexicon) built from its trained words;
-    returns the manifest's path and how many words the table answers. Written table first, manifest last."""
+    returns the manifest's path and how many words the table grounds and refuses. The table is read back as the
+    runtime reads it before the manifest is written, last."""
+    from rprae_rt.lexicon import Table
     from rprae_train import embeddings, lexicon
 
     path = bundle / "manifest.json"
@@ -329,14 +332,16 @@ def add_lexicon(bundle: Path) -> tuple[Path, int]:
     vocabulary = lexicon.Vocabulary(groups, parts)
     moby, wordnet = lexicon.Moby.load(), lexicon.WordNet()
     forms = lexicon.candidate_forms(moby, wordnet, frequent_words(embeddings.glove_6b_50d(), LEXICON_FORMS))
-    forms = [w for w in forms if w not in reading.SKIPPED and w not in manifest.object_nouns]
-    table = lexicon.Lexicon(vocabulary, moby, wordnet).table(forms)
+    never = reading.SKIPPED | set(manifest.object_nouns) | set(manifest.groups)  # read before any lexicon
+    table = lexicon.Lexicon(vocabulary, moby, wordnet).table(w for w in forms if w not in never)
+    data = lexicon.encode(table, vocabulary)
+    Table.from_bytes(data, LEXICON, groups)
     with atomic(bundle / LEXICON) as tmp:
-        tmp.write_bytes(lexicon.encode(table, vocabulary))
+        tmp.write_bytes(data)
     entry = LexiconEntry(LEXICON, lexicon.environment_note())
     files = {**manifest.files, LEXICON: sha256(bundle / LEXICON)}
     write_manifest(path, dataclasses.replace(manifest, files=files, lexicon=entry))
-    return path, len(table)
+    return path, Counter("refused" if a.group is None else "grounded" for a in table.values())
 
 
 def add_evaluation(manifest_path: Path, sequences: list[Recording]) -> dict[str, Any]:

@@ -89,6 +89,7 @@ class CheckpointEvaluation(Evaluation):
     grounding: list[Grounding]
     collapsed: dict[str, list[float]]  # RPRAE.collapsed_groups of the trained words: part -> [within, between]
     neighbour_prior: NotRequired[dict[str, Any]]  # the prior its held-out words were drawn by, if any
+    lexicon: NotRequired[dict[str, dict[str, str | None]]]  # held-out word -> the lexicons' group, acted as, why
     environments: NotRequired[list[dict[str, Any]]]  # checkpoint.Meta.environments; absent before they were recorded
 
 
@@ -101,7 +102,7 @@ class RunResult(CheckpointEvaluation):
 
 
 # Fields added after evaluations were first committed: a report shows them where its runs have them.
-OPTIONAL = ("test_by_pattern", "collapsed", "neighbour_prior", "environments")
+OPTIONAL = ("test_by_pattern", "collapsed", "neighbour_prior", "lexicon", "environments")
 
 
 def read(path: Path) -> RunResult:

@@ -1,5 +1,5 @@
-"""How the lexicons ground words no model was trained on: right / wrong / refused, each source on lists it
-did not make (rprae_train.lexicon).
+"""How the lexicons ground words no model was trained on: right / wrong / refused, each list judged by the
+source that did not make it, and by both (rprae_train.lexicon).
 
     python docs/reproduction/experiments/lexicon_grounding.py > docs/reproduction/experiments/lexicon-grounding.txt
 
@@ -10,7 +10,7 @@ Table I's 40 trained words; and the five folds' held-out Table I words against e
 leave unanswered counts as refused under "lexicons"; under "then embeddings" it takes the group of its
 nearest trained word in MiniLM's pre-trained space, as the default bundle embeds it (centred cosine, no
 threshold: the bundle's own applies to its retrofitted vectors and is measured with the commands,
-`rprae synonyms`).
+`rprae synonyms`). Last, frequent unrelated words (nouns only, none a colour), which should all be unanswered.
 """
 
 from __future__ import annotations
@@ -95,6 +95,33 @@ def main() -> None:
     for sources in ((lexicon.THESAURUS,), (lexicon.WORDNET,), BOTH):
         print(row("folds' held-out words", sources, [judge(p, t, sources, None) for p, t, _ in folds]))
     print(row("folds' held-out words, then embeddings", BOTH, [judge(p, t, BOTH, f) for p, t, f in folds]))
+    print()
+    print(unrelated(NOUNS))
+
+
+NOUNS = 3000  # GloVe's most frequent words looked through for nouns
+
+
+def unrelated(n: int) -> str:
+    """How many of the frequent words WordNet lists as nouns only, none a colour, the lexicons ground (each one
+    a wrong grounding: no such noun is a movement, a colour or a speed)."""
+    from rprae_train.embeddings import frequent_words, glove_6b_50d
+
+    lex = lexicon.Lexicon(lexicon.Vocabulary({w: group_of(w) for w in WORDS}, PARTS), MOBY, WORDNET)
+    nouns = [w for w in frequent_words(glove_6b_50d(), n) if w.isalpha() and w not in WORDS and _noun_only(w)]
+    said = {w: lex.ground(w) for w in nouns}
+    grounded = sorted(w for w, a in said.items() if a is not None and a.group is not None)
+    refused = sum(a is not None and a.group is None for a in said.values())
+    return (
+        f"Unrelated words: of GloVe's {n} most frequent words, the {len(nouns)} WordNet lists as nouns only, none a "
+        f"colour: grounded (wrong) {len(grounded)} ({len(grounded) / len(nouns):.1%}: {', '.join(grounded)}), "
+        f"refused {refused}, unanswered {len(nouns) - len(grounded) - refused}"
+    )
+
+
+def _noun_only(word: str) -> bool:
+    senses = WORDNET._wn.synsets(word)
+    return bool(senses) and all(s.pos() == "n" for s in senses) and not WORDNET.senses(word, "adjective")
 
 
 MOBY = lexicon.Moby.load()
