@@ -12,6 +12,7 @@ import pytest
 from reproductions import tiny_reproduction
 from rprae_rt import cli
 from rprae_train import plan
+from rprae_train.synonyms import word_set
 
 SECTIONS = (
     "## The paper's numbers",
@@ -28,6 +29,7 @@ SECTIONS = (
     "## Per run",
     "## Per held-out word",
     "## Through the neighbour prior",
+    "## With the lexicon (beyond the paper)",
     "## Figures",
     "## Runs",
 )
@@ -448,3 +450,21 @@ def test_the_report_lists_what_the_runs_trained_under(reproduction, tmp_path):
     assert f"{here} ({len(runs)} runs)." in report.render(context)
     del done[runs[0].name]["environments"]  # as evaluations written before the field
     assert f"not recorded (1 run); {here} ({len(runs) - 1} runs)." in report.render(context)
+
+
+def test_the_lexicon_evaluates_every_run_again_with_its_held_out_words_grounded(reproduction, nao_data, tmp_path):
+    out = tmp_path / "out"
+    shutil.copytree(reproduction, out)
+    assert "Not measured: `rprae reproduce --lexicon`" in (out / "report.md").read_text()
+    assert cli.main(tiny_reproduction(nao_data, out, 1, "--lexicon")) == 0
+    grounded = {p.parent.name: json.loads(p.read_text()) for p in out.glob("runs/*/evaluation-lexicon.json")}
+    assert len(grounded) == 3 and set(grounded) == {p.parent.name for p in out.glob("runs/*/evaluation.json")}
+    for g in grounded.values():
+        assert set(g["lexicon"]) == set(word_set(4))  # the plan's fold
+    report = (out / "report.md").read_text()
+    section = report.split("## With the lexicon (beyond the paper)", 1)[1].split("\n## ", 1)[0]
+    assert "Table I overlaps the thesaurus" in section and "(3 of 3;" in section
+    assert "| rPRAE, glove-6b-50d | 1 |" in section and "--lexicon" in report
+    written = {p: p.stat().st_mtime_ns for p in out.glob("runs/*/evaluation-lexicon.json")}
+    assert cli.main(tiny_reproduction(nao_data, out, 1, "--lexicon")) == 0
+    assert {p: p.stat().st_mtime_ns for p in written} == written  # read, not evaluated again

@@ -391,6 +391,12 @@ def register_reproduce(sub: Any) -> None:
     )
     p.add_argument("--report", default="report.md", help="the report's file name in --out (default report.md)")
     _add_neighbour_prior(p, "also evaluate every run with its held-out words drawn by this neighbour prior")
+    p.add_argument(
+        "--lexicon",
+        action="store_true",
+        help="also evaluate every run with its held-out words grounded by the thesaurus and WordNet "
+        "(evaluation-lexicon.json; beyond the paper)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
     p.set_defaults(run=_needs_training_tools(reproduce_command))
@@ -428,7 +434,14 @@ def reproduce_command(args: argparse.Namespace) -> int:
     train.device(args.device)  # refused here, not in every worker
     train.compiles(args.compile, 0)  # a bad choice refused here, not in every worker
     settings = plan.Settings(
-        find_root(args.data), Path(args.out), args.preset, args.report, args.device, args.compile, _drawn_prior(args)
+        find_root(args.data),
+        Path(args.out),
+        args.preset,
+        args.report,
+        args.device,
+        args.compile,
+        _drawn_prior(args),
+        args.lexicon,
     )
     print(f"report: {reproduce.reproduce(settings, runs, jobs, progress=not args.quiet, backend=backend)}")
     return 0

@@ -23,6 +23,7 @@ EMBEDDINGS = ("glove-6b-50d", "minilm-l6-v2-pca50")
 FOLDS = (1, 2, 3, 4, 5)
 CHECKPOINT, LOG, EVALUATION = "checkpoint.pt", "log.jsonl", "evaluation.json"
 EVALUATION_PRIOR = "evaluation-neighbour-prior.json"  # the run evaluated through Settings.neighbour_prior
+EVALUATION_LEXICON = "evaluation-lexicon.json"  # the run evaluated with Settings.lexicon (beyond the paper)
 
 
 @dataclass(frozen=True)
@@ -53,6 +54,7 @@ class Settings:
     device: str = "cpu"  # where the runs train (rprae_train.train.device)
     compile: str = "auto"  # whether each run compiles its action decoder (rprae_train.train.compiles)
     neighbour_prior: NeighbourPrior | None = None  # each run also evaluated through it (rprae_rt.neighbour_prior)
+    lexicon: bool = False  # each run also evaluated with its held-out words grounded by the lexicons
 
     def folder(self, spec: RunSpec) -> Path:
         return self.out / "runs" / spec.name

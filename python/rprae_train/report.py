@@ -44,6 +44,7 @@ class Context:
     distances: dict[str, float]  # metrics.recording_distances of the data
     backend: Backend = Backend()  # where the runs trained
     drawn: dict[str, RunResult] = field(default_factory=dict)  # runs evaluated through settings.neighbour_prior
+    grounded: dict[str, RunResult] = field(default_factory=dict)  # runs evaluated with the lexicons
 
 
 def render(ctx: Context) -> str:
@@ -75,6 +76,7 @@ def render(ctx: Context) -> str:
         _per_word(ctx),
         _grounding(ctx),
         _through_prior(ctx),
+        _with_lexicon(ctx),
         _figures(ctx),
         _runs(ctx),
     ]
@@ -285,7 +287,7 @@ def _command(ctx: Context) -> str:
     return (
         f"rprae reproduce --data {s.data} --out {s.out} --preset {s.preset} --folds {folds} "
         f"--embeddings {embeddings} --ablation {ablation} --seeds {seeds} --jobs {ctx.jobs}{device}{report}"
-        f"{prior}{ctx.backend.arguments()}"
+        f"{prior}{' --lexicon' if s.lexicon else ''}{ctx.backend.arguments()}"
     )
 
 
@@ -651,6 +653,41 @@ def _through_prior(ctx: Context) -> str:
         "Test actions (%), as trained → through the prior, means over the runs evaluated both ways "
         f"({measured} of {len(ctx.runs)}; a run is evaluated from its checkpoint, which a folder of evaluations "
         "alone lacks):\n\n" + _table(["model", "runs", *(c for c, _ in _PRIOR_COLUMNS)], rows) + targets_line
+    )
+
+
+def _with_lexicon(ctx: Context) -> str:
+    """Test actions as trained and with the held-out words grounded by the lexicons, per model, over the runs
+    evaluated both ways (a method beyond the paper's)."""
+    title = "## With the lexicon (beyond the paper)\n\n"
+    if not ctx.settings.lexicon:
+        return title + (
+            "Not measured: `rprae reproduce --lexicon` evaluates every run again with each held-out word that the "
+            "Moby thesaurus and WordNet ground from the fold's trained words acted as the trained word they name, "
+            "as rprae_rt acts with a bundle that has a lexicon (rprae_train.lexicon)."
+        )
+    rows, judged = [], []
+    for label, e in _groups(ctx):
+        both = [r.name for r in ctx.runs if (r.label, r.embeddings) == (label, e) and r.name in ctx.grounded]
+        if both:
+            cells = [
+                f"{100 * _stats([pick(ctx.results[n]) for n in both])[0]:.1f} → "
+                f"{100 * _stats([pick(ctx.grounded[n]) for n in both])[0]:.1f}"
+                for _, pick in _PRIOR_COLUMNS
+            ]
+            rows.append([_name(label, e), str(len(both)), *cells])
+            if label == "rprae":
+                ways = (("as trained", ctx.results), ("with the lexicon", ctx.grounded))
+                judged += [_table6_over(e, how, both, results) for how, results in ways]
+    measured = sum(r.name in ctx.grounded for r in ctx.runs)
+    targets_line = "\n\nTable VI's target over the same runs:\n\n" + "\n".join(judged) if judged else ""
+    return title + (
+        "Table I overlaps the thesaurus (120 of its 160 same-group pairs are direct Moby links): this measures the "
+        "lexicon generously. Test actions (%), as trained → with the lexicon, means over the runs evaluated both "
+        f"ways ({measured} of {len(ctx.runs)}; a run is evaluated from its checkpoint, which a folder of "
+        "evaluations alone lacks):\n\n"
+        + _table(["model", "runs", *(c for c, _ in _PRIOR_COLUMNS)], rows)
+        + targets_line
     )
 
 

@@ -24,7 +24,7 @@ from rprae_rt.separation import collapse_message
 from rprae_train import figures, report
 from rprae_train.plan import Backend, RunSpec, Settings, reached
 from rprae_train.results import RunResult
-from rprae_train.runs import evaluated, execute, through_prior
+from rprae_train.runs import evaluated, execute, through_prior, with_lexicon
 
 
 def exit_with_parent() -> None:
@@ -103,8 +103,8 @@ def run_all(runs: list[RunSpec], settings: Settings, jobs: int, *, progress: boo
 def reproduce(
     settings: Settings, runs: list[RunSpec], jobs: int, *, progress: bool = True, backend: Backend = Backend()
 ) -> Path:
-    """Train and evaluate every run (also through settings.neighbour_prior, if any), draw the figures, write
-    OUT/report.md; returns its path."""
+    """Train and evaluate every run (also through settings.neighbour_prior, if any, and with the lexicons, if
+    settings.lexicon), draw the figures, write OUT/report.md; returns its path."""
     from rprae_rt import nao
     from rprae_train import cluster, metrics
 
@@ -116,10 +116,13 @@ def reproduce(
         done = run_all(runs, settings, jobs, progress=progress)
     warn_collapsed(done)
     drawn = {r.name: d for r in runs if r.name in done and (d := through_prior(r, settings, done[r.name], recordings))}
+    grounded = {
+        r.name: g for r in runs if r.name in done and (g := with_lexicon(r, settings, done[r.name], recordings))
+    }
     figure_paths = figures.draw(settings, runs, recordings)
     distances = metrics.recording_distances(recordings)
     seconds = time.perf_counter() - start
-    context = report.Context(settings, runs, done, figure_paths, jobs, seconds, distances, backend, drawn)
+    context = report.Context(settings, runs, done, figure_paths, jobs, seconds, distances, backend, drawn, grounded)
     path = settings.out / settings.report
     write_text(path, report.render(context))
     return path

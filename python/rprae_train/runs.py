@@ -17,7 +17,16 @@ from rprae_rt._files import write_text
 from rprae_rt.manifest import NeighbourPrior
 from rprae_rt.nao import Recording
 from rprae_train import results
-from rprae_train.plan import CHECKPOINT, EVALUATION, EVALUATION_PRIOR, LOG, RunSpec, Settings, train_seconds
+from rprae_train.plan import (
+    CHECKPOINT,
+    EVALUATION,
+    EVALUATION_LEXICON,
+    EVALUATION_PRIOR,
+    LOG,
+    RunSpec,
+    Settings,
+    train_seconds,
+)
 from rprae_train.results import RunResult
 
 
@@ -88,6 +97,31 @@ def through_prior(
     drawn = cast(RunResult, evaluate.checkpoint_report(folder / CHECKPOINT, sequences, prior) | run)
     write_text(path, json.dumps(drawn, indent=1))
     return drawn
+
+
+def with_lexicon(
+    spec: RunSpec, settings: Settings, result: RunResult, sequences: list[Recording] | None = None
+) -> RunResult | None:
+    """The run (evaluated as `result`) evaluated again with its held-out words grounded by the lexicons from its
+    trained words (`rprae evaluate --lexicon`): evaluation-lexicon.json when it is there, else written from the
+    checkpoint. None without settings.lexicon, or when neither is there."""
+    from rprae_rt import nao
+    from rprae_train import evaluate
+
+    if not settings.lexicon:
+        return None
+    folder = settings.folder(spec)
+    path = folder / EVALUATION_LEXICON
+    run = {k: result[k] for k in ("name", "label", "train_seconds")}
+    if path.is_file():
+        return results.check(run | json.loads(path.read_text()), str(path))
+    if not (folder / CHECKPOINT).is_file():
+        return None
+    if sequences is None:
+        sequences = nao.load(settings.data)
+    grounded = cast(RunResult, evaluate.checkpoint_report(folder / CHECKPOINT, sequences, lexicon=True) | run)
+    write_text(path, json.dumps(grounded, indent=1))
+    return grounded
 
 
 def needs_prior(spec: RunSpec, settings: Settings) -> bool:
