@@ -247,7 +247,8 @@ def test_a_bundle_given_a_lexicon_grounds_words_outside_its_table_through_its_tr
     assert {k: v for k, v in after["files"].items() if k != export.LEXICON} == before  # nothing else rewritten
     model = rprae_rt.load(copy)
     trained = set(after["trained_words"])
-    nudge, blue = model.ground("nudge blue")  # fold 2 holds shove out: nudge is read from push's other words
+    (nudge,) = model.ground("nudge")  # fold 2 holds shove out: nudge is read from push's other words
     assert nudge.source == "thesaurus" and nudge.group == "push" and nudge.nearest in trained - {"shove"}
-    assert blue.refused and "chromatic color" in blue.refused
+    with pytest.raises(ValueError, match="'blue': WordNet: blue .* is a kind of chromatic color"):
+        model.act("push blue fast")
     assert model.lexicon is not None and not set(model.lexicon.words()) & set(after["groups"])  # the table's own
