@@ -113,3 +113,9 @@ def test_a_table_the_runtime_would_refuse_is_caught_before_a_bundle_has_it():
 def test_fasting_is_no_speed_and_unrelated_words_are_no_answer(wordnet):
     lex = lexicon.Lexicon(TABLE_I, lexicon.Moby.load(), wordnet)
     assert [lex.ground(w) for w in ("fasting", "crime", "horde", "abstinence")] == [None] * 4
+
+
+def test_wordnets_words_are_its_lemmas_whatever_was_looked_up_before(wordnet):
+    assert not wordnet.knows("xyzzyq")  # wn 0.0.23 keeps an empty entry for each form it was asked for
+    words = set(wordnet.words())
+    assert "xyzzyq" not in words and {"push", "crimson", "sluggishly"} <= words
