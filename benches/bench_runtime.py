@@ -234,12 +234,7 @@ def time_outside_words(bundle: str, n: int) -> list[float]:
     t = time.perf_counter()
     timed.word_encoder()
     print(f"the word encoder loads on the first word outside the table: {time.perf_counter() - t:.3f} s")
-    out = []
-    for w in words:
-        t = time.perf_counter()
-        timed.act(f"push red {w}", strict=False)  # timed, not judged: a weakly grounded word acts too
-        out.append(time.perf_counter() - t)
-    return out
+    return first_uses(timed, words, strict=False)  # timed, not judged: a weakly grounded word acts too
 
 
 def time_lexicon_words(bundle: str, n: int) -> list[float]:
@@ -261,10 +256,15 @@ def time_lexicon_words(bundle: str, n: int) -> list[float]:
         except ValueError:  # a word the reading ignores or refuses before grounding ("soon", "then")
             pass
     timed.act(COMMAND)
+    return first_uses(timed, words)
+
+
+def first_uses(model, words: list[str], strict: bool = True) -> list[float]:
+    """act() times (s) of 'push red <w>' for each of `words`, which `model` has not read before."""
     out = []
     for w in words:
         t = time.perf_counter()
-        timed.act(f"push red {w}")
+        model.act(f"push red {w}", strict=strict)
         out.append(time.perf_counter() - t)
     return out
 

@@ -36,7 +36,7 @@ def test_a_table_maps_a_word_to_its_group_and_the_trained_word_it_is_acted_as():
     [
         (b"not gzip", "not a gzip-compressed JSON"),
         (gzip.compress(b"[1, 2]"), "a lexicon table is a JSON object"),
-        (gzip.compress(b'{"format": 1, "format": 2}'), "key 'format' appears twice"),
+        (gzip.compress(b'{"format": 1, "format": 2}'), "the key 'format' is given twice in one object"),
         (table_bytes({}, format=2), "a lexicon table of format 2; this runtime reads format 1"),
         (table_bytes({}, format=True), "of format True"),
         (gzip.compress(b'{"format": 1, "groups": "push", "trained": [], "sources": []}'), "groups must be a list"),

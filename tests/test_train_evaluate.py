@@ -247,12 +247,9 @@ def test_evaluate_command_prints_the_tables_and_writes_json(tmp_path):
     }
 
 
-def test_a_neighbour_prior_draws_the_held_out_rows_only_and_is_recorded(tmp_path):
-    import torch
-
-    from rprae_rt import neighbour_prior
+def untrained_prae_fold3(tmp_path):
+    """A tiny PRAE of fold 3 on fake NAO data, saved untrained as tmp_path/c.pt; returns the data's root."""
     from rprae_train import checkpoint, config, embeddings, train
-    from rprae_train.synonyms import TOKENS
 
     import fake_nao
 
@@ -260,6 +257,17 @@ def test_a_neighbour_prior_draws_the_held_out_rows_only_and_is_recorded(tmp_path
     emb = embeddings.load(fake_nao.write_embeddings(tmp_path / "emb.txt"))
     t = train.Trainer(train.Run("prae", config.preset("tiny", model="prae", embed_dim=8), 3, 0, emb), nao.load(root))
     checkpoint.save(tmp_path / "c.pt", t.state())
+    return root
+
+
+def test_a_neighbour_prior_draws_the_held_out_rows_only_and_is_recorded(tmp_path):
+    import torch
+
+    from rprae_rt import neighbour_prior
+    from rprae_train import checkpoint
+    from rprae_train.synonyms import TOKENS
+
+    root = untrained_prae_fold3(tmp_path)
     model, fold = checkpoint.load_model(tmp_path / "c.pt")[0], Fold(3)
     before = model.token_vectors.clone()
     evaluate.draw_held_out(model, fold, neighbour_prior.parse("verb=1/0.01", "test"))
@@ -273,15 +281,10 @@ def test_a_neighbour_prior_draws_the_held_out_rows_only_and_is_recorded(tmp_path
 def test_the_lexicon_acts_each_held_out_word_it_grounds_as_the_trained_word_it_names(tmp_path):
     import torch
 
-    from rprae_train import checkpoint, config, embeddings, train
+    from rprae_train import checkpoint
     from rprae_train.synonyms import TOKENS, group_of
 
-    import fake_nao
-
-    root = fake_nao.write(tmp_path / "nao", patterns=(0, 1, 3, 2, 40))
-    emb = embeddings.load(fake_nao.write_embeddings(tmp_path / "emb.txt"))
-    t = train.Trainer(train.Run("prae", config.preset("tiny", model="prae", embed_dim=8), 3, 0, emb), nao.load(root))
-    checkpoint.save(tmp_path / "c.pt", t.state())
+    root = untrained_prae_fold3(tmp_path)
     model, fold = checkpoint.load_model(tmp_path / "c.pt")[0], Fold(3)
     before = model.token_vectors.clone()
     grounded = evaluate.ground_held_out(model, fold)

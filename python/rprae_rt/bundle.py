@@ -90,7 +90,7 @@ def read_manifest(path: Path) -> Manifest:
     """The manifest.json at `path`, checked field by field (not the files it lists: see `read`); a key given
     twice in one object is refused, as JSON readers differ on which one wins."""
     try:
-        parsed = json.loads(path.read_bytes(), object_pairs_hook=_no_duplicate_keys)
+        parsed = json.loads(path.read_bytes(), object_pairs_hook=no_duplicate_keys)
     except ManifestError as e:
         raise ValueError(f"{path}: {e}") from None
     except ValueError as e:  # JSONDecodeError, UnicodeDecodeError, and an integer of over 4,300 digits
@@ -103,7 +103,9 @@ def read_manifest(path: Path) -> Manifest:
         raise ValueError(f"{path}: {e}") from None
 
 
-def _no_duplicate_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+def no_duplicate_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    """A json.loads object_pairs_hook that refuses a key given twice in one object (JSON readers differ on which
+    one wins): ManifestError, a ValueError, naming it."""
     seen: set[str] = set()
     for key, _ in pairs:
         if key in seen:

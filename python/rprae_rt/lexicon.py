@@ -17,6 +17,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from rprae_rt.bundle import no_duplicate_keys
+
 FORMAT = 1
 SOURCES = ("thesaurus", "wordnet")  # what may ground a word in a table (rprae_rt.reading's names)
 MAX_BYTES = 64 << 20  # decompressed: a table of every English word is a few MB
@@ -89,21 +91,12 @@ def _parsed(data: bytes, name: str) -> dict[str, Any]:
             raise ValueError(f"more than {MAX_BYTES} bytes decompressed")
         if not inflate.eof or inflate.unused_data:
             raise ValueError("truncated, or bytes after its end")
-        parsed = json.loads(text, object_pairs_hook=_unique)
+        parsed = json.loads(text, object_pairs_hook=no_duplicate_keys)
     except (zlib.error, ValueError, RecursionError) as e:
         raise ValueError(f"{name}: not a gzip-compressed JSON lexicon table ({e})") from None
     if not isinstance(parsed, dict):
         raise ValueError(f"{name}: a lexicon table is a JSON object, got {type(parsed).__name__}")
     return parsed
-
-
-def _unique(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
-    seen: set[str] = set()
-    for key, _ in pairs:
-        if key in seen:
-            raise ValueError(f"key {key!r:.40} appears twice")
-        seen.add(key)
-    return dict(pairs)
 
 
 def _texts(v: Any, what: str) -> list[str]:

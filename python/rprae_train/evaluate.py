@@ -339,7 +339,7 @@ def ground_held_out(model: RPRAE, fold: Fold) -> dict[str, dict[str, str | None]
 
     parts = {g: p for p, gs in PARTS_OF_SPEECH.items() for g in gs}
     vocabulary = lexicon.Vocabulary({w: group_of(w) for w in fold.trained_words}, parts)
-    lex = lexicon.Lexicon(vocabulary, lexicon.Moby.load(), lexicon.WordNet())
+    lex = lexicon.Lexicon(vocabulary, *lexicon.sources())
     out: dict[str, dict[str, str | None]] = {}
     for word in sorted(fold.unseen):
         said = lex.ground(word)

@@ -330,7 +330,7 @@ def add_lexicon(bundle: Path) -> tuple[Path, Counter[str]]:
     groups = {w: manifest.groups[w] for w in manifest.trained_words}
     parts = {g: p for p, gs in manifest.parts_of_speech.items() for g in gs}
     vocabulary = lexicon.Vocabulary(groups, parts)
-    moby, wordnet = lexicon.Moby.load(), lexicon.WordNet()
+    moby, wordnet = lexicon.sources()
     forms = lexicon.candidate_forms(moby, wordnet, frequent_words(embeddings.glove_6b_50d(), LEXICON_FORMS))
     never = reading.SKIPPED | set(manifest.object_nouns) | set(manifest.groups)  # read before any lexicon
     table = lexicon.Lexicon(vocabulary, moby, wordnet).table(w for w in forms if w not in never)

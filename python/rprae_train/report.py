@@ -633,26 +633,9 @@ def _through_prior(ctx: Context) -> str:
             "words drawn toward the trained words near them, as rprae_rt acts with a bundle that has a prior "
             "(rprae_rt.neighbour_prior)."
         )
-    rows, judged = [], []
-    for label, e in _groups(ctx):
-        both = [r.name for r in ctx.runs if (r.label, r.embeddings) == (label, e) and r.name in ctx.drawn]
-        if both:
-            cells = [
-                f"{100 * _stats([pick(ctx.results[n]) for n in both])[0]:.1f} → "
-                f"{100 * _stats([pick(ctx.drawn[n]) for n in both])[0]:.1f}"
-                for _, pick in _PRIOR_COLUMNS
-            ]
-            rows.append([_name(label, e), str(len(both)), *cells])
-            if label == "rprae":
-                ways = (("as trained", ctx.results), ("through the prior", ctx.drawn))
-                judged += [_table6_over(e, how, both, results) for how, results in ways]
-    measured = sum(r.name in ctx.drawn for r in ctx.runs)
-    targets_line = "\n\nTable VI's target over the same runs:\n\n" + "\n".join(judged) if judged else ""
     return title + (
         f"The prior {neighbour_prior.spec(prior)} (part=share/temperature; {prior.chosen_on}). "
-        "Test actions (%), as trained → through the prior, means over the runs evaluated both ways "
-        f"({measured} of {len(ctx.runs)}; a run is evaluated from its checkpoint, which a folder of evaluations "
-        "alone lacks):\n\n" + _table(["model", "runs", *(c for c, _ in _PRIOR_COLUMNS)], rows) + targets_line
+        + _both_ways(ctx, ctx.drawn, "through the prior")
     )
 
 
@@ -666,26 +649,33 @@ def _with_lexicon(ctx: Context) -> str:
             "Moby thesaurus and WordNet ground from the fold's trained words acted as the trained word they name, "
             "as rprae_rt acts with a bundle that has a lexicon (rprae_train.lexicon)."
         )
+    return title + (
+        "Table I overlaps the thesaurus (120 of its 160 same-group pairs are direct Moby links): this measures the "
+        "lexicon generously. " + _both_ways(ctx, ctx.grounded, "with the lexicon")
+    )
+
+
+def _both_ways(ctx: Context, again: dict[str, RunResult], how: str) -> str:
+    """Test actions as trained and as evaluated again (`again`, read `how`), per model, over the runs evaluated
+    both ways; then Table VI's target over those runs, both ways."""
     rows, judged = [], []
     for label, e in _groups(ctx):
-        both = [r.name for r in ctx.runs if (r.label, r.embeddings) == (label, e) and r.name in ctx.grounded]
+        both = [r.name for r in ctx.runs if (r.label, r.embeddings) == (label, e) and r.name in again]
         if both:
             cells = [
                 f"{100 * _stats([pick(ctx.results[n]) for n in both])[0]:.1f} → "
-                f"{100 * _stats([pick(ctx.grounded[n]) for n in both])[0]:.1f}"
+                f"{100 * _stats([pick(again[n]) for n in both])[0]:.1f}"
                 for _, pick in _PRIOR_COLUMNS
             ]
             rows.append([_name(label, e), str(len(both)), *cells])
             if label == "rprae":
-                ways = (("as trained", ctx.results), ("with the lexicon", ctx.grounded))
-                judged += [_table6_over(e, how, both, results) for how, results in ways]
-    measured = sum(r.name in ctx.grounded for r in ctx.runs)
+                ways = (("as trained", ctx.results), (how, again))
+                judged += [_table6_over(e, way, both, results) for way, results in ways]
+    measured = sum(r.name in again for r in ctx.runs)
     targets_line = "\n\nTable VI's target over the same runs:\n\n" + "\n".join(judged) if judged else ""
-    return title + (
-        "Table I overlaps the thesaurus (120 of its 160 same-group pairs are direct Moby links): this measures the "
-        "lexicon generously. Test actions (%), as trained → with the lexicon, means over the runs evaluated both "
-        f"ways ({measured} of {len(ctx.runs)}; a run is evaluated from its checkpoint, which a folder of "
-        "evaluations alone lacks):\n\n"
+    return (
+        f"Test actions (%), as trained → {how}, means over the runs evaluated both ways ({measured} of "
+        f"{len(ctx.runs)}; a run is evaluated from its checkpoint, which a folder of evaluations alone lacks):\n\n"
         + _table(["model", "runs", *(c for c, _ in _PRIOR_COLUMNS)], rows)
         + targets_line
     )

@@ -79,24 +79,11 @@ def through_prior(
     """The run (evaluated as `result`) evaluated again with its held-out words drawn by settings.neighbour_prior:
     evaluation-neighbour-prior.json when it holds this prior's draws, else written from the checkpoint. None
     without a prior, or when neither is there (a folder that keeps only the evaluation files)."""
-    from rprae_rt import nao
-    from rprae_train import evaluate
-
     prior = settings.neighbour_prior
     if prior is None:
         return None
-    folder = settings.folder(spec)
-    path = folder / EVALUATION_PRIOR
-    run = {k: result[k] for k in ("name", "label", "train_seconds")}  # `rprae evaluate --json` writes no such keys
-    if (found := _drawn_by(path, prior)) is not None:
-        return results.check(run | found, str(path))
-    if not (folder / CHECKPOINT).is_file():
-        return None
-    if sequences is None:
-        sequences = nao.load(settings.data)
-    drawn = cast(RunResult, evaluate.checkpoint_report(folder / CHECKPOINT, sequences, prior) | run)
-    write_text(path, json.dumps(drawn, indent=1))
-    return drawn
+    path = settings.folder(spec) / EVALUATION_PRIOR
+    return _again(spec, settings, result, path, _drawn_by(path, prior), sequences, prior=prior)
 
 
 def with_lexicon(
@@ -105,23 +92,38 @@ def with_lexicon(
     """The run (evaluated as `result`) evaluated again with its held-out words grounded by the lexicons from its
     trained words (`rprae evaluate --lexicon`): evaluation-lexicon.json when it is there, else written from the
     checkpoint. None without settings.lexicon, or when neither is there."""
+    if not settings.lexicon:
+        return None
+    path = settings.folder(spec) / EVALUATION_LEXICON
+    found = json.loads(path.read_text()) if path.is_file() else None
+    return _again(spec, settings, result, path, found, sequences, lexicon=True)
+
+
+def _again(
+    spec: RunSpec,
+    settings: Settings,
+    result: RunResult,
+    path: Path,
+    found: dict[str, Any] | None,
+    sequences: list[Recording] | None,
+    **options: Any,
+) -> RunResult | None:
+    """The run evaluated again (evaluate.checkpoint_report with `options`): `found`, what `path` holds of it, when
+    it is the evaluation asked for; else written to `path` from the checkpoint; None when neither is there."""
     from rprae_rt import nao
     from rprae_train import evaluate
 
-    if not settings.lexicon:
-        return None
-    folder = settings.folder(spec)
-    path = folder / EVALUATION_LEXICON
-    run = {k: result[k] for k in ("name", "label", "train_seconds")}
-    if path.is_file():
-        return results.check(run | json.loads(path.read_text()), str(path))
-    if not (folder / CHECKPOINT).is_file():
+    run = {k: result[k] for k in ("name", "label", "train_seconds")}  # `rprae evaluate --json` writes no such keys
+    if found is not None:
+        return results.check(run | found, str(path))
+    checkpoint = settings.folder(spec) / CHECKPOINT
+    if not checkpoint.is_file():
         return None
     if sequences is None:
         sequences = nao.load(settings.data)
-    grounded = cast(RunResult, evaluate.checkpoint_report(folder / CHECKPOINT, sequences, lexicon=True) | run)
-    write_text(path, json.dumps(grounded, indent=1))
-    return grounded
+    again = cast(RunResult, evaluate.checkpoint_report(checkpoint, sequences, **options) | run)
+    write_text(path, json.dumps(again, indent=1))
+    return again
 
 
 def needs_prior(spec: RunSpec, settings: Settings) -> bool:

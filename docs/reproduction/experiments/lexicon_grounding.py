@@ -124,8 +124,7 @@ def _noun_only(word: str) -> bool:
     return bool(senses) and all(s.pos() == "n" for s in senses) and not WORDNET.senses(word, "adjective")
 
 
-MOBY = lexicon.Moby.load()
-WORDNET = lexicon.WordNet()
+MOBY, WORDNET = lexicon.sources()
 
 if __name__ == "__main__":
     main()
