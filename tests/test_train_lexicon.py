@@ -138,3 +138,11 @@ def test_wordnets_words_are_its_lemmas_whatever_was_looked_up_before(wordnet):
     assert not wordnet.knows("xyzzyq")  # wn 0.0.23 keeps an empty entry for each form it was asked for
     words = set(wordnet.words())
     assert "xyzzyq" not in words and {"push", "crimson", "sluggishly"} <= words
+
+
+def test_a_word_the_thesaurus_links_with_a_group_and_wordnet_knows_as_another_kind_is_refused(wordnet):
+    lex = lexicon.Lexicon(TABLE_I, moby("ivy: green, emerald, olive", "crimson: red, ruby"), wordnet)
+    ivy = lex.answer("ivy")  # a plant, and no colour, in WordNet: left to the embeddings, it read as yellow
+    assert ivy is not None and ivy.group is None and ivy.acts_as is None
+    assert ivy.evidence == "thesaurus: linked with emerald, green, olive; WordNet lists ivy only as another kind of word"
+    assert lex.answer("crimson").group == "red"

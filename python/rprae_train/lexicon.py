@@ -5,7 +5,8 @@ name the relation. A word outside a bundle's synonym table is, in this order,
 
 1. refused when one of its two main WordNet senses is what all the groups of a part are ("move");
 2. grounded by the thesaurus: the group with the most trained words the word is linked with (at least 2, more
-   than any other group's), when WordNet lists the word in that group's part of speech or not at all;
+   than any other group's), when WordNet lists the word in that group's part of speech or not at all (where it
+   lists the word only as something else, refused unless step 3 grounds it);
 3. grounded by WordNet: one of the word's two main senses is a trained word's, a kind of one (hyponym) or
    what one is a kind of, similar to one (adjectives), or pertains to such an adjective (adverbs of speed); a
    sense that is only a sibling (another kind of movement or colour: "lift", "blue") refuses it instead;
@@ -265,20 +266,22 @@ class Lexicon:
         if general is not None:
             return general
         said = self._thesaurus(word) if THESAURUS in self.sources else None
-        if said is None and WORDNET in self.sources:
-            said = self._wordnet(word)
+        if (said is None or said.group is None) and WORDNET in self.sources:
+            said = self._wordnet(word) or said
         return said
 
     def _thesaurus(self, word: str) -> Answer | None:
         """The group with the most trained words linked with `word`, at least MIN_LINKS and more than any other
-        group's, when WordNet lists `word` in that group's part of speech or not at all ("crime", a noun linked
-        with one slide word, is no answer)."""
+        group's, when WordNet lists `word` in that group's part of speech or not at all; where WordNet lists it
+        only as other kinds of word, a refusal: the sources disagree ("ivy", linked with five green words, is
+        a plant and no colour in WordNet, and the embeddings read it as yellow)."""
         ranked = sorted(self.moby.linked(word, self.vocabulary).items(), key=lambda kv: (-len(kv[1]), kv[0]))
         if not ranked or len(ranked[0][1]) < MIN_LINKS or (len(ranked) > 1 and len(ranked[1][1]) == len(ranked[0][1])):
             return None
         group, linked = ranked[0]
         if self.wordnet.knows(word) and not self.wordnet.senses(word, self.vocabulary.parts[group]):
-            return None
+            said = f"thesaurus: linked with {', '.join(linked)}; WordNet lists {word} only as another kind of word"
+            return Answer(None, WORDNET, said)
         return Answer(group, THESAURUS, f"thesaurus: linked with {', '.join(linked)}", linked[0])
 
     def _general(self, word: str) -> Answer | None:
