@@ -102,10 +102,10 @@ def interleaved(bundle: str, calls: int, paths: dict[str, str | None]) -> dict[s
 def torch_act(checkpoint: str | None, model):
     import torch
 
-    from rprae_train import checkpoint as checkpoints
     from rprae_train.config import ModelConfig
-    from rprae_train.model import RPRAE
-    from rprae_train.synonyms import TOKENS
+    from rprae_train.data.synonyms import TOKENS
+    from rprae_train.model.rprae import RPRAE
+    from rprae_train.training import checkpoint as checkpoints
 
     torch.set_num_threads(1)
     if checkpoint is not None:
@@ -215,7 +215,7 @@ def time_outside_words(bundle: str, n: int) -> list[float]:
     """act() times of 'push red <w>' for n words outside the table and the lexicon that read as an adverb, first
     use each."""
     import rprae_rt
-    from rprae_train import embeddings
+    from rprae_train.data import embeddings
 
     probe = rprae_rt.load(bundle)
     if probe.manifest.word_encoder is None:

@@ -29,7 +29,9 @@ import torch  # noqa: E402
 from torch.profiler import ProfilerActivity, profile  # noqa: E402
 
 from rprae_rt import nao  # noqa: E402
-from rprae_train import config, embeddings, train  # noqa: E402
+from rprae_train import config  # noqa: E402
+from rprae_train.data import embeddings
+from rprae_train.training import train
 
 PARTS = ("batch", "description forward", "action forward", "binding forward", "backward", "optimizer")
 

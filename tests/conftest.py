@@ -68,7 +68,10 @@ def reference_dtw(x: np.ndarray, y: np.ndarray, local: str = "euclidean", window
 def tiny_bundle(nao_data, tmp_path_factory) -> tuple[Path, Path]:
     """(checkpoint, bundle folder): a tiny rPRAE trained a few iterations on fold 2 of the real data, exported."""
     from rprae_rt import nao
-    from rprae_train import checkpoint, config, embeddings, export, train
+    from rprae_train import config
+    from rprae_train.bundle import export
+    from rprae_train.data import embeddings
+    from rprae_train.training import checkpoint, train
 
     root = tmp_path_factory.mktemp("bundle")
     emb = embeddings.load()

@@ -27,7 +27,7 @@ RUNTIME = [
 
 def import_graph() -> dict[str, set[str]]:
     """Module -> the project modules it imports anywhere in its body (function-level imports included)."""
-    modules = {".".join(p.relative_to(PYTHON).with_suffix("").parts): p for p in PYTHON.glob("rprae_*/*.py")}
+    modules = {".".join(p.relative_to(PYTHON).with_suffix("").parts): p for p in PYTHON.glob("rprae_*/**/*.py")}
     graph: dict[str, set[str]] = {}
     for name, path in modules.items():
         deps = set()
@@ -48,7 +48,11 @@ def import_graph() -> dict[str, set[str]]:
 
 def test_no_module_imports_one_that_imports_it_back():
     graph = import_graph()
-    assert {"rprae_train.plan", "rprae_train.report", "rprae_train.reproduce"} <= set(graph)
+    assert {
+        "rprae_train.reproduction.plan",
+        "rprae_train.reproduction.report",
+        "rprae_train.reproduction.reproduce",
+    } <= set(graph)
 
     def reaches(start: str, goal: str, seen: set[str]) -> bool:
         return any(d == goal or (d not in seen and not seen.add(d) and reaches(d, goal, seen)) for d in graph[start])
@@ -58,12 +62,33 @@ def test_no_module_imports_one_that_imports_it_back():
     assert not any(d.startswith("rprae_train") for m, deps in graph.items() if m.startswith("rprae_rt") for d in deps)
 
 
+LAYERS = ("config", "data", "model", "training", "evaluation", "bundle", "reproduction", "cli")
+
+
+def test_the_training_package_is_layers_each_importing_only_those_before_it():
+    """data <- model <- training <- evaluation <- bundle <- reproduction <- cli: `ls` says where a change goes, and a
+    stage never reaches forward into one that uses it."""
+    top = sorted(p.stem for p in (PYTHON / "rprae_train").iterdir() if not p.name.startswith(("_", ".")))
+    assert top == sorted(LAYERS)
+    forward = {
+        (m, d)
+        for m, deps in import_graph().items()
+        if m.startswith("rprae_train.")
+        for d in deps
+        if d.startswith("rprae_train.") and LAYERS.index(d.split(".")[1]) > LAYERS.index(m.split(".")[1])
+    }
+    assert forward == set()
+
+
 def test_the_training_package_uses_only_the_runtimes_public_modules():
     """What both need (atomic writes, array checks) has a public home: rprae_rt.files, rprae_rt.arrays."""
     graph = import_graph()
     private = {m: sorted(d for d in deps if d.split(".")[-1].startswith("_")) for m, deps in graph.items()}
     assert {m: ds for m, ds in private.items() if m.startswith("rprae_train") and ds} == {}
-    assert "rprae_rt.files" in graph["rprae_train.train"] and "rprae_rt.arrays" in graph["rprae_train.train"]
+    assert (
+        "rprae_rt.files" in graph["rprae_train.training.train"]
+        and "rprae_rt.arrays" in graph["rprae_train.training.train"]
+    )
 
 
 def test_runtime_imports_no_training_code_and_no_torch():

@@ -121,7 +121,7 @@ def seen_word_commands():
 def test_every_seen_word_command_moves_the_right_arm_the_right_way_at_the_right_speed(nao_behaviors):
     """Metric 3's proxy on the shipped model: verb and arm of the DTW-nearest recording, speed by length."""
     from rprae_rt import dtw
-    from rprae_train import metrics
+    from rprae_train.evaluation import metrics
 
     recordings = [r.joints for r in nao_behaviors]
     commands = list(seen_word_commands())

@@ -78,7 +78,7 @@ def test_the_decoder_refit_is_off_unless_asked_and_adds_its_iterations():
 
 def test_the_cli_sets_the_loss_weights_and_the_decoder_refit_of_a_run(tmp_path):
     from rprae_rt import cli
-    from rprae_train import checkpoint
+    from rprae_train.training import checkpoint
 
     import fake_nao
 
@@ -117,7 +117,7 @@ def test_the_train_command_warns_of_a_run_whose_retrofit_layer_collapsed_a_part_
     tmp_path, capsys, monkeypatch
 ):
     from rprae_rt import cli
-    from rprae_train.model import RPRAE
+    from rprae_train.model.rprae import RPRAE
 
     import fake_nao
 
@@ -140,7 +140,7 @@ def test_a_run_asked_to_stop_if_collapsed_stops_there_with_its_checkpoint_and_re
     import torch
 
     from rprae_rt import cli
-    from rprae_train.model import RPRAE
+    from rprae_train.model.rprae import RPRAE
 
     import fake_nao
 
@@ -183,7 +183,7 @@ def test_the_train_command_refuses_counts_below_one(tmp_path, capsys):
 
 
 def test_prae_has_no_retrofit_layer_and_trains_by_the_alternate_schedule():
-    """So that one set of PRAE runs is the baseline of rPRAE and of its ablation (rprae_train.runs)."""
+    """So that one set of PRAE runs is the baseline of rPRAE and of its ablation (rprae_train.reproduction.runs)."""
     for name in config.PRESETS:
         prae = config.preset(name, model="prae", embed_dim=50)
         assert not prae.model.retrofit and prae.train.schedule == "alternate" and prae.train.n_ini == 1

@@ -3,7 +3,7 @@ decoder of action_decoder.onnx, from that graph's own weights, that stops at the
 fires instead of computing all max_steps (the graph's unrolled steps cost onnxruntime about 9 us each).
 
 `from_graph` reads the weights off the graph's bytes; it returns None for a graph whose weights are not laid
-out as rprae_train.export._ActionDecoder writes them, which onnxruntime then runs. The model holds the two to
+out as rprae_train.bundle.export._ActionDecoder writes them, which onnxruntime then runs. The model holds the two to
 each other when it loads a bundle (rprae_rt.model.Model._probe).
 """
 

@@ -1,6 +1,6 @@
 """A bundle's lexicon: words outside its synonym table grounded at export by a thesaurus and WordNet.
 
-The table (gzip-compressed JSON, built by rprae_train.lexicon from the bundle's trained words) maps a word to
+The table (gzip-compressed JSON, built by rprae_train.data.lexicon from the bundle's trained words) maps a word to
 its group and the trained word it is acted as, or to a refusal (a colour or movement that is not the
 bundle's: "blue", "lift"), with the evidence, e.g. "thesaurus: linked with leisurely, slowly". The runtime
 reads it with the standard library; the lexicons themselves are needed only at export.

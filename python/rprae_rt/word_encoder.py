@@ -1,6 +1,6 @@
 """A bundle's word encoder: any word -> the vector the bundle's table would give it (torch-free).
 
-The graph and tokenizer are written by export (rprae_train.word_encoder); the
+The graph and tokenizer are written by export (rprae_train.bundle.word_encoder); the
 tokenizer is run by the ``tokenizers`` package, 0.x or 1.x. A word costs one
 run of the graph (1-2 ms), and its vector is remembered (up to `CACHE` words).
 """

@@ -1,6 +1,12 @@
-"""rprae training and evaluation (PyTorch): the NAO data and its folds, the
-rPRAE and PRAE models, their training, the paper's metrics. Installed with
-``pip install ".[train]"``.
+"""rprae training and evaluation (PyTorch). Installed with ``pip install ".[train]"``.
+
+- `data`: Table I's synonym groups, the paper's five folds, pre-trained word embeddings;
+- `model`: rPRAE and PRAE, and the training objective;
+- `training`: the paper's Algorithm 1 on one fold, resumable, and its checkpoints;
+- `evaluation`: the paper's Experiments 1 and 2 and their metrics, for a checkpoint or a bundle;
+- `bundle`: a checkpoint exported as a runtime bundle, with its word encoder, lexicon and thresholds;
+- `reproduction`: `rprae reproduce`, its runs and its report against the paper;
+- `config` (settings and presets) and `cli` (the training commands of `rprae`).
 
 Depends on the runtime package (`rprae_rt`), never the other way round.
 """

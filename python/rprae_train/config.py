@@ -47,7 +47,7 @@ class ModelConfig:
     stop_threshold: float = 0.5
     margin: float = 1.0  # of the binding loss
     # Not the paper's: the action decoder's initial state is a tanh layer of (z, image), a head on it gives each
-    # arm's probability and each arm's joints move from the initial posture by it (rprae_train.model), trained
+    # arm's probability and each arm's joints move from the initial posture by it (rprae_train.model.rprae), trained
     # with the `arm` loss. Without it the decoder acts the wrong arm for some test patterns (docs/reproduction/
     # notebook.md, "The arm gate: `cpu-refit-arm`").
     arm_gate: bool = False
@@ -84,7 +84,7 @@ def _plain(value: Any) -> Any:
 
 @dataclass(frozen=True)
 class LossWeights:
-    """The weight of each term of the training objective (rprae_train.losses); the paper weighs its four 1."""
+    """The weight of each term of the training objective (rprae_train.model.losses); the paper weighs its four 1."""
 
     description: float = 1.0  # cross-entropy of the description decoder
     action: float = 1.0  # mean squared error of the generated joints
@@ -211,7 +211,7 @@ def preset(name: str, *, model: Model = "rprae", embed_dim: int | None = None, *
         raise ValueError(f"model must be 'rprae' or 'prae', got {model!r}")
     p = PRESETS[name]
     # PRAE has no retrofit layer to schedule: it trains as under the alternate schedule, so that its runs of
-    # presets that differ only there are one recipe (rprae_train.runs.same_recipe).
+    # presets that differ only there are one recipe (rprae_train.reproduction.runs.same_recipe).
     m = replace(p.model, retrofit=model == "rprae")
     if embed_dim is not None:
         m = replace(m, embed_dim=embed_dim)

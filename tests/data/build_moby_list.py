@@ -19,8 +19,8 @@ import json
 from pathlib import Path
 
 from rprae_rt.reading import FUNCTION_WORDS
-from rprae_train.lexicon import Moby, WordNet
-from rprae_train.synonyms import GROUPS, PARTS_OF_SPEECH, WORDS
+from rprae_train.data.lexicon import Moby, WordNet
+from rprae_train.data.synonyms import GROUPS, PARTS_OF_SPEECH, WORDS
 
 MIN_LINKS = 2
 PER_GROUP = 10

@@ -6,7 +6,7 @@
 //! all `max_steps` steps unrolled, at about 0.6 us of overhead per graph node
 //! (14 nodes a step); here a step is two small matrix-vector products and a
 //! few hundred `tanh`, and a fast action stops at half the steps. The weights
-//! are the graph's own, in its layout (`rprae_train.export._ActionDecoder`):
+//! are the graph's own, in its layout (`rprae_train.bundle.export._ActionDecoder`):
 //!
 //! | weight | shape | |
 //! |---|---|---|

@@ -1,4 +1,4 @@
-//! The decoder against the model's definition (rprae_train.model.ActionRAE.decode) written out in f64 with
+//! The decoder against the model's definition (rprae_train.model.rprae.ActionRAE.decode) written out in f64 with
 //! textbook sigmoids, from weights in PyTorch's layout converted to the graph's as the exporter converts them.
 
 use action_decoder::{Arm, Decoder, Error, Shape, Weights};
@@ -81,7 +81,7 @@ impl Torch {
         rows
     }
 
-    /// The graph's layout, as rprae_train.export._ActionDecoder builds it.
+    /// The graph's layout, as rprae_train.bundle.export._ActionDecoder builds it.
     fn graph(&self) -> Weights {
         let Shape {
             joints: nj,

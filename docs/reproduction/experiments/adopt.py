@@ -5,7 +5,7 @@
         [--embeddings minilm-l6-v2] [--seed 0] [--data ../shared/datasets/prae_nao]
 
 SRC holds checkpoint.pt, log.jsonl and evaluation.json (`rprae evaluate --json SRC/evaluation.json`);
-the run's recipe must be the one the reproduction would train (rprae_train.runs.same_recipe
+the run's recipe must be the one the reproduction would train (rprae_train.reproduction.runs.same_recipe
 refuses another, naming the difference).
 """
 
@@ -17,7 +17,8 @@ import shutil
 from pathlib import Path
 
 from rprae_rt.files import write_text
-from rprae_train import plan, results, runs
+from rprae_train.evaluation import results
+from rprae_train.reproduction import plan, runs
 
 
 def main() -> None:

@@ -18,9 +18,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from rprae_rt import nao  # noqa: E402
 from rprae_rt.files import atomic  # noqa: E402
-from rprae_train import checkpoint  # noqa: E402
-from rprae_train.agent import ModelAgent  # noqa: E402
-from rprae_train.folds import Fold  # noqa: E402
+from rprae_train.data.folds import Fold  # noqa: E402
+from rprae_train.evaluation.agents import ModelAgent  # noqa: E402
+from rprae_train.training import checkpoint  # noqa: E402
 
 
 def main() -> None:

@@ -17,8 +17,8 @@ from pathlib import Path
 import torch
 
 from rprae_rt import separation
-from rprae_train import checkpoint
-from rprae_train.folds import Fold
+from rprae_train.data.folds import Fold
+from rprae_train.training import checkpoint
 
 
 def main() -> None:

@@ -14,10 +14,11 @@ import numpy as np
 
 from rprae_rt import nao
 from rprae_rt.nao import movement
-from rprae_train import checkpoint, metrics
-from rprae_train.agent import ModelAgent
-from rprae_train.folds import Fold
-from rprae_train.synonyms import group_of
+from rprae_train.data.folds import Fold
+from rprae_train.data.synonyms import group_of
+from rprae_train.evaluation import metrics
+from rprae_train.evaluation.agents import ModelAgent
+from rprae_train.training import checkpoint
 
 COLOURS = ("red", "green", "yellow")
 

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rprae_train import results
+from rprae_train.evaluation import results
 
 HEADER = (
     "| fold | Exp. 1 | seen: DTW / proxy | proxy, 1 / 2 / 3 unseen | speed, 1 / 2 / 3 unseen "

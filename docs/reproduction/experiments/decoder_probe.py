@@ -30,9 +30,9 @@ import torch.nn as nn
 from scene_probe import moving_arm  # this folder's
 
 from rprae_rt import arrays, nao
-from rprae_train import checkpoint
-from rprae_train.agent import ModelAgent
-from rprae_train.folds import Fold
+from rprae_train.data.folds import Fold
+from rprae_train.evaluation.agents import ModelAgent
+from rprae_train.training import checkpoint
 
 
 class Decoder(nn.Module):

@@ -16,14 +16,15 @@ import argparse
 
 import torch
 
-from rprae_train import checkpoint, evaluate
-from rprae_train.folds import Fold
-from rprae_train.model import Retrofit
-from rprae_train.synonyms import TOKENS, WORDS, group_of
+from rprae_train.data.folds import Fold
+from rprae_train.data.synonyms import TOKENS, WORDS, group_of
+from rprae_train.evaluation import experiments
+from rprae_train.model.rprae import Retrofit
+from rprae_train.training import checkpoint
 
 
 def nearest(table: torch.Tensor, word: str, trained: list[str]) -> str:
-    found = evaluate.nearest_trained(table.numpy(), word, trained)["nearest"]
+    found = experiments.nearest_trained(table.numpy(), word, trained)["nearest"]
     return found + ("" if group_of(found) == group_of(word) else " X")
 
 

@@ -1,5 +1,5 @@
 """How the lexicons ground words no model was trained on: right / wrong / refused, each list judged by the
-source that did not make it, and by both (rprae_train.lexicon).
+source that did not make it, and by both (rprae_train.data.lexicon).
 
     python docs/reproduction/experiments/lexicon_grounding.py > docs/reproduction/experiments/lexicon-grounding.txt
 
@@ -23,8 +23,8 @@ import numpy as np
 
 import rprae_rt
 from rprae_rt.arrays import unit_rows
-from rprae_train import lexicon
-from rprae_train.synonyms import GROUPS, N_SETS, PARTS_OF_SPEECH, WORDS, group_of, word_set
+from rprae_train.data import lexicon
+from rprae_train.data.synonyms import GROUPS, N_SETS, PARTS_OF_SPEECH, WORDS, group_of, word_set
 
 DATA = Path(__file__).resolve().parents[3] / "tests" / "data"
 PARTS = {g: p for p, gs in PARTS_OF_SPEECH.items() for g in gs}
@@ -76,7 +76,7 @@ def row(name: str, sources: tuple[str, ...], results: list[tuple[int, int, int, 
 
 def main() -> None:
     table = rprae_rt.load(rprae_rt.DEFAULT_BUNDLE)
-    print("python docs/reproduction/experiments/lexicon_grounding.py (rprae_train.lexicon; the default bundle's")
+    print("python docs/reproduction/experiments/lexicon_grounding.py (rprae_train.data.lexicon; the default bundle's")
     print("word vectors for 'then embeddings')")
     print()
     print("| list | lexicons | words | right | wrong | refused | missed (group: read as) |")
@@ -105,7 +105,7 @@ NOUNS = 3000  # GloVe's most frequent words looked through for nouns
 def unrelated(n: int) -> str:
     """How many of the frequent words WordNet lists as nouns only, none a colour, the lexicons ground (each one
     a wrong grounding: no such noun is a movement, a colour or a speed)."""
-    from rprae_train.embeddings import frequent_words, glove_6b_50d
+    from rprae_train.data.embeddings import frequent_words, glove_6b_50d
 
     lex = lexicon.Lexicon(lexicon.Vocabulary({w: group_of(w) for w in WORDS}, PARTS), MOBY, WORDNET)
     nouns = [w for w in frequent_words(glove_6b_50d(), n) if w.isalpha() and w not in WORDS and _noun_only(w)]

@@ -14,9 +14,10 @@ import argparse
 import json
 from pathlib import Path
 
-from rprae_train import embedding_probe, embeddings
-from rprae_train.folds import Fold
-from rprae_train.synonyms import N_SETS, WORDS, group_of
+from rprae_train.data import embeddings
+from rprae_train.data.folds import Fold
+from rprae_train.data.synonyms import N_SETS, WORDS, group_of
+from rprae_train.evaluation import embedding_probe
 
 LOST = 0.44
 

@@ -28,11 +28,12 @@ import numpy as np
 import torch
 
 from rprae_rt import nao
-from rprae_train import checkpoint, evaluate
-from rprae_train.agent import ModelAgent
-from rprae_train.folds import Fold
-from rprae_train.model import RPRAE
-from rprae_train.synonyms import group_of, part_of_speech
+from rprae_train.data.folds import Fold
+from rprae_train.data.synonyms import group_of, part_of_speech
+from rprae_train.evaluation import experiments
+from rprae_train.evaluation.agents import ModelAgent
+from rprae_train.model.rprae import RPRAE
+from rprae_train.training import checkpoint
 
 _spec = importlib.util.spec_from_file_location("span_probe", Path(__file__).with_name("span_probe.py"))
 assert _spec and _spec.loader
@@ -109,7 +110,7 @@ def main() -> None:
             with torch.no_grad():
                 apply(model, own, fold, side, a, tau)
             scores = span_probe.held_out_proxy(agent, fold, sequences)
-            described = evaluate.experiment1(agent, sequences)
+            described = experiments.experiment1(agent, sequences)
             e1 = " / ".join(
                 f"{100 * np.mean([c.success for c in described if sequences[c.index].split == split]):.1f}"
                 for split in ("train", "test")

@@ -3,7 +3,7 @@
     python docs/reproduction/experiments/outside_table.py [BUNDLE] [--data ../shared/datasets/prae_nao]
 
 For each command: refused (and why), or the verb and arm of the DTW-nearest recording
-(`rprae_train.metrics.nearest_patterns`), the steps generated and how each word was read.
+(`rprae_train.evaluation.metrics.nearest_patterns`), the steps generated and how each word was read.
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ import argparse
 
 import rprae_rt
 from rprae_rt import nao
-from rprae_train import metrics
+from rprae_train.evaluation import metrics
 
 COMMANDS = (
     "drag crimson quickly",

@@ -30,8 +30,8 @@ from rprae_rt import nao, reading, vocabulary
 from rprae_rt.arrays import unit_rows
 from rprae_rt.model import Model
 from rprae_rt.reading import Grounding
-from rprae_train import synonyms_check
-from rprae_train.synonyms import GROUPS
+from rprae_train.data.synonyms import GROUPS
+from rprae_train.evaluation import synonym_commands
 
 
 class PretrainedPartModel(Model):
@@ -146,7 +146,7 @@ def main() -> None:
         "part of speech pre-trained, grounded drawn": DrawnGroundingModel(bundle),
         **{f"parts assigned, pre-trained weight {w:g}": assigned(w)(bundle) for w in (0.0, 0.5, 1.0)},
     }
-    todo = synonyms_check.commands(thesaurus, current.scenes)
+    todo = synonym_commands.commands(thesaurus, current.scenes)
     threshold = current.manifest.refusal.threshold if current.manifest.refusal else None
     print(f"{args.bundle}: {len(todo)} commands, refusal threshold {threshold}")
     print("\n| reading | refusal | words from the thesaurus | commands | achieved | refused | acted wrong |")
@@ -155,8 +155,8 @@ def main() -> None:
         for strict in (True, False):
             if not strict:
                 m.manifest = dataclasses.replace(m.manifest, refusal=None)
-            outcomes = synonyms_check.run(m, todo, recordings)
-            by: dict[int, list[synonyms_check.Outcome]] = {}
+            outcomes = synonym_commands.run(m, todo, recordings)
+            by: dict[int, list[synonym_commands.Outcome]] = {}
             for o in outcomes:
                 by.setdefault(len(o.command.replaced), []).append(o)
             for n, found in sorted(by.items()):

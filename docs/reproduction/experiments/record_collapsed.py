@@ -16,8 +16,9 @@ import json
 from pathlib import Path
 
 from rprae_rt.files import write_text
-from rprae_train import checkpoint, evaluate
-from rprae_train.folds import Fold
+from rprae_train.data.folds import Fold
+from rprae_train.evaluation import experiments
+from rprae_train.training import checkpoint
 
 
 def main() -> None:
@@ -34,7 +35,7 @@ def main() -> None:
             collapsed = {}
         elif ckpt.is_file():
             model, meta = checkpoint.load_model(ckpt)
-            collapsed = evaluate.collapsed(model, Fold(meta.fold))
+            collapsed = experiments.collapsed(model, Fold(meta.fold))
         else:
             print(f"{path}: no checkpoint, left unmeasured")
             continue

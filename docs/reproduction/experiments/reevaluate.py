@@ -1,4 +1,5 @@
-"""A finished run's evaluation.json evaluated again from its checkpoint by today's `rprae_train.evaluate`, for
+"""A finished run's evaluation.json evaluated again from its checkpoint by today's
+`rprae_train.evaluation.experiments`, for
 evaluations written before a field was added (`acted_as`, `verb` and `arm` of each held-out word: 2026-12-18 u).
 Written only if every number the old file holds comes back equal (to 1e-9): the evaluation is deterministic, so a
 difference means the checkpoint or the code is not the one that wrote it, and is printed instead.
@@ -16,7 +17,7 @@ from typing import Any
 
 from rprae_rt import nao
 from rprae_rt.files import write_text
-from rprae_train import evaluate
+from rprae_train.evaluation import experiments
 
 
 def differences(old: Any, new: Any, where: str = "") -> list[str]:
@@ -45,7 +46,7 @@ def main() -> None:
     for run in args.runs:
         path = run / "evaluation.json"
         old = json.loads(path.read_text())
-        new = {**old, **json.loads(json.dumps(evaluate.checkpoint_report(run / "checkpoint.pt", sequences)))}
+        new = {**old, **json.loads(json.dumps(experiments.checkpoint_report(run / "checkpoint.pt", sequences)))}
         if found := differences(old, new):
             failed += 1
             print(f"{run}: not written, {len(found)} numbers differ:\n  " + "\n  ".join(found[:20]))

@@ -19,7 +19,7 @@ import json
 from pathlib import Path
 
 from rprae_rt.files import write_text
-from rprae_train import checkpoint
+from rprae_train.training import checkpoint
 
 
 def main() -> None:

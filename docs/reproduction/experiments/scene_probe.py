@@ -21,10 +21,10 @@ import numpy as np
 from sklearn.neural_network import MLPClassifier
 
 from rprae_rt import nao
-from rprae_train import checkpoint
-from rprae_train.agent import ModelAgent
-from rprae_train.folds import Fold
-from rprae_train.metrics import ARM_COLUMNS, instructed_arm
+from rprae_train.data.folds import Fold
+from rprae_train.evaluation.agents import ModelAgent
+from rprae_train.evaluation.metrics import ARM_COLUMNS, instructed_arm
+from rprae_train.training import checkpoint
 
 VERBS, COLORS, SPEEDS = ("push", "pull", "slide"), ("red", "green", "yellow"), ("slowly", "fast")
 

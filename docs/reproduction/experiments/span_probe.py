@@ -20,20 +20,21 @@ import torch
 
 from rprae_rt import nao
 from rprae_rt.nao import Recording
-from rprae_train import checkpoint, evaluate
-from rprae_train.agent import ModelAgent
-from rprae_train.folds import Fold
-from rprae_train.synonyms import BOS_EOS, TOKENS
+from rprae_train.data.folds import Fold
+from rprae_train.data.synonyms import BOS_EOS, TOKENS
+from rprae_train.evaluation import experiments
+from rprae_train.evaluation.agents import ModelAgent
+from rprae_train.training import checkpoint
 
 INDEX = {w: i for i, w in enumerate(TOKENS)}
 
 
 def held_out_proxy(agent: ModelAgent, fold: Fold, sequences: list[Recording]) -> dict[str, float]:
     """Each held-out word's proxy (%) over the test actions' descriptions that contain it (nearest among all)."""
-    cases = evaluate.experiment2(
+    cases = experiments.experiment2(
         agent, sequences, fold, acting=lambda s, d: s.split == "test" and bool(set(d) & fold.unseen)
     )
-    return {w: 100 * r["proxy"] for w, r in evaluate.by_unseen_word(cases, fold).items()}
+    return {w: 100 * r["proxy"] for w, r in experiments.by_unseen_word(cases, fold).items()}
 
 
 def run_name(meta: checkpoint.Meta) -> str:

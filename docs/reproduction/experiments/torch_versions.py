@@ -21,7 +21,9 @@ import numpy as np
 STEPS = """
 import sys, numpy as np, torch
 from rprae_rt import nao
-from rprae_train import config, embeddings, train
+from rprae_train import config
+from rprae_train.data import embeddings
+from rprae_train.training import train
 iterations, out, data, fold, seed = int(sys.argv[1]), sys.argv[2], sys.argv[3], int(sys.argv[4]), int(sys.argv[5])
 emb = embeddings.load("minilm-l6-v2")
 p = config.preset("cpu-refit-arm", model="rprae", embed_dim=emb.dim)

@@ -15,8 +15,8 @@ from pathlib import Path
 
 import torch
 
-from rprae_train import checkpoint
-from rprae_train.folds import Fold
+from rprae_train.data.folds import Fold
+from rprae_train.training import checkpoint
 
 
 def line(path: Path) -> tuple[int, str]:

@@ -15,9 +15,9 @@ import numpy as np
 import torch
 
 from rprae_rt import arrays, nao
-from rprae_train import checkpoint
-from rprae_train.agent import ModelAgent
-from rprae_train.folds import Fold
+from rprae_train.data.folds import Fold
+from rprae_train.evaluation.agents import ModelAgent
+from rprae_train.training import checkpoint
 
 
 def main() -> None:

@@ -1,0 +1,1 @@
+"""rPRAE and PRAE in PyTorch, and the training objective."""
