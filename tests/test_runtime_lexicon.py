@@ -91,7 +91,28 @@ def test_inflections_read_as_their_lemma(default):
 
 
 def test_unrelated_words_and_other_senses_of_a_trained_word_are_not_grounded_by_the_lexicon(default):
-    assert all(default.lexicon.get(w) is None for w in ("crime", "horde", "abstinence", "fasting", "banana"))
+    said = {w: default.lexicon.get(w) for w in ("crime", "horde", "abstinence", "fasting", "banana")}
+    assert all(e is None or e.group is None for e in said.values()), said
+
+
+@pytest.mark.parametrize(
+    "text, word, why",
+    [
+        ("push table fast", "table", "its embedding reads it as red, but WordNet lists table as no adjective"),
+        (
+            "push blorf fast",
+            "blorf",
+            "no word this bundle knows: outside its lexicon, and its word encoder reads it only in pieces",
+        ),
+        ("push red qwzx", "qwzx", "no word this bundle knows"),
+    ],
+)
+def test_an_unrelated_word_or_nonsense_is_refused_not_read_as_its_nearest_group(default, text, word, why):
+    """Before, the embeddings read "table" as red (0.87) and "blorf" as yellow (0.89), above the threshold."""
+    with pytest.raises(ValueError, match=f"'{word}': {why}"):
+        default.act(text)
+    (g,) = default.ground(word)
+    assert g.refused.startswith(why)
 
 
 @pytest.mark.parametrize("text, word", [("push blue fast", "blue"), ("lift red fast", "lift")])

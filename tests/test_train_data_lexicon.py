@@ -149,3 +149,49 @@ def test_a_word_the_thesaurus_links_with_a_group_and_wordnet_knows_as_another_ki
         ivy.evidence == "thesaurus: linked with emerald, green, olive; WordNet lists ivy only as another kind of word"
     )
     assert lex.answer("crimson").group == "red"
+
+
+def test_where_the_thesaurus_and_wordnet_disagree_the_embeddings_decide(wordnet):
+    thesaurus = moby("ivy: green, emerald, olive", "butter: yellow, cream")
+    read = {"ivy": lexicon.Read("yellow", True), "butter": lexicon.Read("yellow", True)}.get
+    lex = lexicon.Lexicon(TABLE_I, thesaurus, wordnet, embeddings=read)
+    butter, ivy = lex.answer("butter"), lex.answer("ivy")
+    assert (butter.group, butter.source, butter.acts_as) == ("yellow", "thesaurus", "cream")
+    assert butter.evidence.endswith("only as another kind of word; its embedding reads it as yellow too")
+    assert ivy.group is None and ivy.evidence.endswith(", and its embedding reads it as yellow")
+    assert lexicon.Lexicon(TABLE_I, thesaurus, wordnet, embeddings=lambda w: None).answer("butter").group is None
+
+
+def test_a_bundles_embeddings_read_a_word_at_its_refusal_threshold(tmp_path):
+    import dataclasses
+
+    import bundles
+    from rprae_rt.bundle import read_manifest
+    from rprae_train.bundle import export, refusal
+
+    bundle = bundles.without_lexicon(tmp_path / "b")
+    reader = export.embeddings_reader(bundle)
+    assert reader is not None
+    read, guessed = reader
+    assert guessed("crimson") and not guessed("blorf")
+    assert read("crimson") is not None and read("crimson").group == "red" and read("crimson").guessed
+    assert read("blorf") is None or not read("blorf").guessed  # three tokens: the runtime refuses it as unknown
+    manifest = read_manifest(bundle / "manifest.json")
+    refusal.set_threshold(bundle, dataclasses.replace(manifest.refusal, threshold=1.0))
+    assert export.embeddings_reader(bundle)[0]("crimson") is None  # only a trained word itself reaches 1
+
+
+def test_a_word_wordnet_knows_as_no_word_of_the_part_its_embedding_reads_it_in_is_refused(wordnet):
+    read = {
+        "table": lexicon.Read("red", True),
+        "crimson": lexicon.Read("red", True),
+        "wheat": lexicon.Read("yellow", True),
+        "tables": lexicon.Read("red", False),
+    }.get
+    lex = lexicon.Lexicon(TABLE_I, moby(), wordnet, embeddings=read)
+    refuted = lex.refuted(["table", "crimson", "wheat", "tables", "qwzx"])
+    assert list(refuted) == ["table"]  # crimson the lexicon grounds; wheat is a colour in WordNet; tables unguessed
+    assert refuted["table"] == lexicon.Answer(
+        None, "wordnet", "its embedding reads it as red, but WordNet lists table as no adjective"
+    )
+    assert lexicon.Lexicon(TABLE_I, moby(), wordnet).refuted(["table"]) == {}

@@ -262,8 +262,8 @@ class Model:
             table_word = w in self._reads_as  # its group is known: no guesses needed
             guesses, by_part = ((), ()) if table_word else (self._guesses(s), self._by_part(s))
             source = reading.TABLE if table_word else reading.EMBEDDINGS
-            refused = "" if entry is None else entry.evidence
             encoded = w not in self._index
+            refused = entry.evidence if entry is not None else self._unknown(w) if encoded and not table_word else ""
             out.append(
                 Grounding(
                     w,
@@ -280,6 +280,16 @@ class Model:
                 )
             )
         return tuple(out)
+
+    def _unknown(self, word: str) -> str:
+        """Why `word`, outside the bundle's table and lexicon, is no word to guess from ("" when it is one): its
+        word encoder reads it only in pieces ("blorf": b, ##lor, ##f), as it reads nonsense, which its embedding
+        would ground as confidently as a synonym (rprae_rt.word_encoder.WordEncoder.is_word)."""
+        if self._lexicon is None:
+            return ""
+        if self.word_encoder().is_word(word):
+            return ""
+        return "no word this bundle knows: outside its lexicon, and its word encoder reads it only in pieces"
 
     def _by_part(self, sims: np.ndarray) -> tuple[tuple[str, str, str, float], ...]:
         """For each part of speech: (part, group, the nearest trained word of that part, its similarity)."""

@@ -17,6 +17,8 @@ import numpy as np
 from rprae_rt import graphs
 
 CACHE = 4096
+# WordPiece continuations that make a word of a word ("measured" + "##ly"): a rare word splits so, nonsense rarely
+SUFFIXES = ("##ly", "##ily", "##ingly", "##y", "##s", "##es", "##ed", "##d", "##er", "##est", "##ness", "##ish")
 
 
 class WordEncoder:
@@ -28,6 +30,7 @@ class WordEncoder:
 
         self.graph, self.tokenizer = names
         self._tokenizer = _tokenizer(tokenizer, self.tokenizer)
+        self._suffixes = _ids(tokenizer, SUFFIXES)
         options = ort.SessionOptions()
         options.intra_op_num_threads = threads
         options.inter_op_num_threads = 1
@@ -50,6 +53,13 @@ class WordEncoder:
                     self._cache.popitem(last=False)
         return np.stack([known[w] for w in words])
 
+    def is_word(self, word: str) -> bool:
+        """The tokenizer reads `word` as one of its words, alone or with an English suffix ("measured" + "##ly"),
+        not in pieces as it reads nonsense ("blorf": b, ##lor, ##f)."""
+        ids = self._tokenizer.encode(word).ids
+        pieces = ids[self._special_before : len(ids) - self._special_after]
+        return len(pieces) == 1 or (len(pieces) == 2 and pieces[1] in self._suffixes)
+
     def _encode(self, words: list[str]) -> np.ndarray:
         # One word per run: the int8 graph quantizes its activations per run, so a batch would make
         # a word's vector depend on the words beside it (and on their padding).
@@ -66,12 +76,27 @@ class WordEncoder:
 
     def _probe(self) -> None:
         """The vectors have the table's dimension, and every id the tokenizer can give is one the graph embeds."""
-        self._run(self._tokenizer.encode("the").ids, repr("the"))
+        ids = self._tokenizer.encode("the").ids
+        the = self._tokenizer.encode("the the").ids  # "the" is one token of every English vocabulary
+        self._special_before = next((k for k, (a, b) in enumerate(zip(ids, the)) if a != b), 0) - 1
+        self._special_after = len(ids) - 1 - self._special_before
+        self._run(ids, repr("the"))
         last = self._tokenizer.get_vocab_size() - 1
         try:
             self._run([last], f"{self.tokenizer}'s last token id {last}")
         except ValueError as e:
             raise ValueError(f"{self.graph} does not fit {self.tokenizer}: {e}") from None
+
+
+def _ids(data: bytes, tokens: Sequence[str]) -> frozenset[int]:
+    """The ids of those of `tokens` the tokenizer file's vocabulary has (none where it keeps no WordPiece one)."""
+    import json
+
+    try:
+        vocab = json.loads(data)["model"]["vocab"]
+        return frozenset(vocab[t] for t in tokens if isinstance(vocab, dict) and type(vocab.get(t)) is int)
+    except (ValueError, KeyError, TypeError):
+        return frozenset()
 
 
 def _tokenizer(data: bytes, name: str) -> Any:

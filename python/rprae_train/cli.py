@@ -597,6 +597,10 @@ def set_threshold_command(args: argparse.Namespace) -> int:
     threshold, chosen_on = refusal.choose(samples)
     refusal.set_threshold(Path(args.bundle), Refusal(threshold, chosen_on))
     print(f"{args.bundle}: refusal threshold {threshold:.4f} ({chosen_on})")
+    if read_manifest(Path(args.bundle) / "manifest.json").lexicon is not None:  # it reads words at the threshold
+        from rprae_train.bundle import export
+
+        print(_lexicon_line(export.add_lexicon(Path(args.bundle))[1]))
     return 0
 
 

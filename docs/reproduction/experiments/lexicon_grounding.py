@@ -10,7 +10,9 @@ Table I's 40 trained words; and the five folds' held-out Table I words against e
 leave unanswered counts as refused under "lexicons"; under "then embeddings" it takes the group of its
 nearest trained word in MiniLM's pre-trained space, as the default bundle embeds it (centred cosine, no
 threshold: the bundle's own applies to its retrofitted vectors and is measured with the commands,
-`rprae synonyms`). Last, frequent unrelated words (nouns only, none a colour), which should all be unanswered.
+`rprae synonyms`); that reading also settles the words the thesaurus and WordNet disagree on. Then
+frequent unrelated words (nouns only, none a colour), which should all be unanswered. Last, the lists,
+those nouns and random letter strings through the default bundle itself, as `rprae act` reads them.
 """
 
 from __future__ import annotations
@@ -48,7 +50,9 @@ def judge(
     pairs: list[tuple[str, str]], trained: Iterable[str], sources: tuple[str, ...], fallback: list[str] | None
 ) -> tuple[int, int, int, list[str]]:
     trained = sorted(trained)
-    lex = lexicon.Lexicon(lexicon.Vocabulary({w: group_of(w) for w in trained}, PARTS), MOBY, WORDNET, sources)
+    vocabulary = lexicon.Vocabulary({w: group_of(w) for w in trained}, PARTS)
+    read = None if fallback is None else {w: lexicon.Read(g, True) for (w, _), g in zip(pairs, fallback)}.get
+    lex = lexicon.Lexicon(vocabulary, MOBY, WORDNET, sources, embeddings=read)
     right = wrong = refused = 0
     missed = []
     for k, (word, group) in enumerate(pairs):
@@ -97,6 +101,47 @@ def main() -> None:
     print(row("folds' held-out words, then embeddings", BOTH, [judge(p, t, BOTH, f) for p, t, f in folds]))
     print()
     print(unrelated(NOUNS))
+    print()
+    print("Through the default bundle itself (rprae_rt: synonym table, lexicon, then embeddings at its refusal")
+    print("threshold; a word refused or below it counts as refused), the lists and words no model should act on:")
+    print()
+    print("| words | n | right | wrong | refused | missed (group: read as) |")
+    print("|---|---|---|---|---|---|")
+    for name in ("thesaurus.json", "moby_list.json"):
+        print(through_bundle(name, listed(name), table))
+    nouns = [(w, None) for w in _frequent_nouns(NOUNS)]
+    print(through_bundle(f"GloVe's frequent nouns ({NOUNS} most frequent, nouns only)", nouns, table))
+    print(through_bundle(f"{NONSENSE} random letter strings", [(w, None) for w in nonsense(NONSENSE)], table))
+
+
+NONSENSE = 500  # random strings of 4-8 lower-case letters, seeded
+
+
+def nonsense(n: int) -> list[str]:
+    rng = np.random.default_rng(0)
+    letters = np.array(list("abcdefghijklmnopqrstuvwxyz"))
+    words = ("".join(rng.choice(letters, rng.integers(4, 9))) for _ in range(n * 2))
+    return [w for w in dict.fromkeys(words) if not WORDNET.knows(w) and w not in MOBY.links][:n]
+
+
+def through_bundle(name: str, pairs: list[tuple[str, str | None]], model: rprae_rt.Model) -> str:
+    """right / wrong / refused of `pairs` (word, its group; None: a word to refuse) as `model` grounds each."""
+    threshold = model.manifest.refusal.threshold if model.manifest.refusal else -1.0
+    right = wrong = refused = 0
+    missed = []
+    for word, group in pairs:
+        try:
+            found = model.ground(word)  # nothing: a word the bundle reads past ("the", "cube")
+        except ValueError:  # a word that changes what a command asks ("while"): refused
+            found = ()
+        read = None if not found or found[0].refused or found[0].weak(threshold) else found[0].group
+        right += read == group
+        refused += read is None and group is not None
+        wrong += read is not None and read != group
+        if read != group and (group is not None or len(missed) < 10):
+            missed.append(f"{word} ({group or '-'}: {read or 'refused'})")
+    n = len(pairs)  # a word to refuse that is refused counts as right
+    return f"| {name} | {n} | {right / n:.1%} | {wrong / n:.1%} | {refused / n:.1%} | {'; '.join(missed)} |"
 
 
 NOUNS = 3000  # GloVe's most frequent words looked through for nouns
@@ -105,10 +150,8 @@ NOUNS = 3000  # GloVe's most frequent words looked through for nouns
 def unrelated(n: int) -> str:
     """How many of the frequent words WordNet lists as nouns only, none a colour, the lexicons ground (each one
     a wrong grounding: no such noun is a movement, a colour or a speed)."""
-    from rprae_train.data.embeddings import frequent_words, glove_6b_50d
-
     lex = lexicon.Lexicon(lexicon.Vocabulary({w: group_of(w) for w in WORDS}, PARTS), MOBY, WORDNET)
-    nouns = [w for w in frequent_words(glove_6b_50d(), n) if w.isalpha() and w not in WORDS and _noun_only(w)]
+    nouns = _frequent_nouns(n)
     said = {w: lex.ground(w) for w in nouns}
     grounded = sorted(w for w, a in said.items() if a is not None and a.group is not None)
     refused = sum(a is not None and a.group is None for a in said.values())
@@ -117,6 +160,12 @@ def unrelated(n: int) -> str:
         f"colour: grounded (wrong) {len(grounded)} ({len(grounded) / len(nouns):.1%}: {', '.join(grounded)}), "
         f"refused {refused}, unanswered {len(nouns) - len(grounded) - refused}"
     )
+
+
+def _frequent_nouns(n: int) -> list[str]:
+    from rprae_train.data.embeddings import frequent_words, glove_6b_50d
+
+    return [w for w in frequent_words(glove_6b_50d(), n) if w.isalpha() and w not in WORDS and _noun_only(w)]
 
 
 def _noun_only(word: str) -> bool:

@@ -26,6 +26,7 @@ import dataclasses
 import json
 import warnings
 from collections import Counter
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -42,6 +43,7 @@ from rprae_rt.nao import Recording
 from rprae_train.bundle import word_encoder
 from rprae_train.data.embeddings import Embeddings, frequent_words
 from rprae_train.data.folds import Fold
+from rprae_train.data.lexicon import Read, Reading
 from rprae_train.data.synonyms import BOS_EOS, COLORS, PARTS_OF_SPEECH, TOKENS, WORDS, group_of
 from rprae_train.model.rprae import DESCRIPTION_LENGTH, RPRAE
 from rprae_train.training import checkpoint
@@ -334,7 +336,11 @@ def add_lexicon(bundle: Path) -> tuple[Path, Counter[str]]:
     moby, wordnet = lexicon.sources()
     forms = lexicon.candidate_forms(moby, wordnet, frequent_words(embeddings.glove_6b_50d(), LEXICON_FORMS))
     never = reading.SKIPPED | set(manifest.object_nouns) | set(manifest.groups)  # read before any lexicon
-    table = lexicon.Lexicon(vocabulary, moby, wordnet).table(w for w in forms if w not in never)
+    reader = embeddings_reader(bundle)
+    lex = lexicon.Lexicon(vocabulary, moby, wordnet, embeddings=None if reader is None else reader[0])
+    table = lex.table(w for w in forms if w not in never)
+    if reader is not None:  # the words the runtime would guess from their embedding: a word-encoder run each
+        table |= lex.refuted(w for w in forms if w not in never and w not in table and reader[1](w))
     data = lexicon.encode(table, vocabulary)
     Table.from_bytes(data, LEXICON, groups)
     with atomic(bundle / LEXICON) as tmp:
@@ -343,6 +349,34 @@ def add_lexicon(bundle: Path) -> tuple[Path, Counter[str]]:
     files = {**manifest.files, LEXICON: sha256(bundle / LEXICON)}
     write_manifest(path, dataclasses.replace(manifest, files=files, lexicon=entry))
     return path, Counter("refused" if a.group is None else "grounded" for a in table.values())
+
+
+def embeddings_reader(bundle: Path) -> tuple[Reading, Callable[[str], bool]] | None:
+    """What the bundle folder `bundle`'s embeddings read a word as, lexicon aside, where its similarity reaches
+    the refusal threshold (rprae_train.data.lexicon.Read), and whether the runtime guesses from a word's
+    embedding at all (a word of its table or its word encoder's; a tokenization, no graph run). None without a
+    threshold: its lexicon then refuses every word the thesaurus and WordNet disagree on, and leaves every other
+    word to the runtime."""
+    from rprae_rt.bundle import read
+    from rprae_rt.model import Model
+
+    loaded = read(bundle)
+    if loaded.manifest.refusal is None:
+        return None
+    plain = Model(dataclasses.replace(loaded, manifest=dataclasses.replace(loaded.manifest, lexicon=None)))
+    threshold = loaded.manifest.refusal.threshold
+    table = set(loaded.manifest.words)
+
+    def guessed(word: str) -> bool:
+        return word in table or plain.word_encoder().is_word(word)  # else refused, as nonsense is
+
+    def reading(word: str) -> Read | None:
+        found = plain.ground(word)
+        if len(found) != 1 or not found[0].similarity >= threshold:
+            return None
+        return Read(found[0].group, guessed(word))
+
+    return reading, guessed
 
 
 def add_evaluation(manifest_path: Path, sequences: list[Recording]) -> dict[str, Any]:

@@ -5,8 +5,9 @@ name the relation. A word outside a bundle's synonym table is, in this order,
 
 1. refused when one of its two main WordNet senses is what all the groups of a part are ("move");
 2. grounded by the thesaurus: the group with the most trained words the word is linked with (at least 2, more
-   than any other group's), when WordNet lists the word in that group's part of speech or not at all (where it
-   lists the word only as something else, refused unless step 3 grounds it);
+   than any other group's), when WordNet lists the word in that group's part of speech or not at all; where
+   WordNet lists it only as something else and step 3 says nothing, grounded when the bundle's embeddings read
+   it as that group too (two sources of three agree: "butter"), else refused ("ivy", read as yellow);
 3. grounded by WordNet: one of the word's two main senses is a trained word's, a kind of one (hyponym) or
    what one is a kind of, similar to one (adjectives), or pertains to such an adjective (adverbs of speed); a
    sense that is only a sibling (another kind of movement or colour: "lift", "blue") refuses it instead;
@@ -26,7 +27,7 @@ import gzip
 import json
 import warnings
 from collections import Counter, defaultdict
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -176,10 +177,29 @@ class WordNet:
             layer = [h for s in layer for h in s.hypernyms() + s.instance_hypernyms()]
 
 
-class Lexicon:
-    """Moby and WordNet, and what they say of a word for one vocabulary of trained words."""
+@dataclass(frozen=True)
+class Read:
+    """What a bundle's embeddings read a word as, at or above its refusal threshold."""
 
-    def __init__(self, vocabulary: Vocabulary, moby: Moby, wordnet: WordNet, sources: tuple[str, ...] = SOURCES):
+    group: str
+    guessed: bool  # the runtime guesses from it (a word of its table or one token of its word encoder)
+
+
+Reading = Callable[[str], Read | None]  # word -> what a bundle's embeddings read it as (None: too weakly)
+
+
+class Lexicon:
+    """Moby and WordNet, and what they say of a word for one vocabulary of trained words; `embeddings`, where
+    given, settles a word the two disagree on (step 2)."""
+
+    def __init__(
+        self,
+        vocabulary: Vocabulary,
+        moby: Moby,
+        wordnet: WordNet,
+        sources: tuple[str, ...] = SOURCES,
+        embeddings: Reading | None = None,
+    ):
         unknown = set(sources) - set(SOURCES)
         if unknown or not sources:
             raise ValueError(f"lexicon sources are some of {', '.join(SOURCES)}, got {', '.join(sources)}")
@@ -187,6 +207,7 @@ class Lexicon:
         self.moby = moby
         self.wordnet = wordnet
         self.sources = sources
+        self.embeddings = embeddings
 
     @cached_property
     def _senses(self) -> dict[str, list[Any]]:
@@ -272,17 +293,25 @@ class Lexicon:
 
     def _thesaurus(self, word: str) -> Answer | None:
         """The group with the most trained words linked with `word`, at least MIN_LINKS and more than any other
-        group's, when WordNet lists `word` in that group's part of speech or not at all; where WordNet lists it
-        only as other kinds of word, a refusal: the sources disagree ("ivy", linked with five green words, is
-        a plant and no colour in WordNet, and the embeddings read it as yellow)."""
+        group's, when WordNet lists `word` in that group's part of speech or not at all. Where WordNet lists it
+        only as other kinds of word and grounds it no other way, the embeddings decide: the group when they read
+        it so too ("butter"), else a refusal ("ivy", linked with five green words, a plant in WordNet, read as
+        yellow by its embedding)."""
         ranked = sorted(self.moby.linked(word, self.vocabulary).items(), key=lambda kv: (-len(kv[1]), kv[0]))
         if not ranked or len(ranked[0][1]) < MIN_LINKS or (len(ranked) > 1 and len(ranked[1][1]) == len(ranked[0][1])):
             return None
         group, linked = ranked[0]
+        said = f"thesaurus: linked with {', '.join(linked)}"
         if self.wordnet.knows(word) and not self.wordnet.senses(word, self.vocabulary.parts[group]):
-            said = f"thesaurus: linked with {', '.join(linked)}; WordNet lists {word} only as another kind of word"
-            return Answer(None, WORDNET, said)
-        return Answer(group, THESAURUS, f"thesaurus: linked with {', '.join(linked)}", linked[0])
+            other = f"{said}; WordNet lists {word} only as another kind of word"
+            if self.embeddings is None or (WORDNET in self.sources and self._wordnet(word) is not None):
+                return Answer(None, WORDNET, other)
+            read = self.embeddings(word)
+            if read is None or read.group != group:
+                reads = "nothing" if read is None else read.group
+                return Answer(None, WORDNET, f"{other}, and its embedding reads it as {reads}")
+            return Answer(group, THESAURUS, f"{other}; its embedding reads it as {group} too", linked[0])
+        return Answer(group, THESAURUS, said, linked[0])
 
     def _general(self, word: str) -> Answer | None:
         """A refusal for a word one of whose two main senses in a part is the part's root ("move"): what all
@@ -340,6 +369,23 @@ class Lexicon:
         for s in sense.similar_tos() + sense.also_sees() + sense.verb_groups():
             if s in anchors:
                 yield 1, "is similar to", s
+
+    def refuted(self, forms: Iterable[str]) -> dict[str, Answer]:
+        """Every form of `forms` the lexicons leave unanswered that the runtime would guess from its embedding
+        into a group of a part of speech WordNet does not list it in -> a refusal ("table", read as red: WordNet
+        knows it, as no adjective or colour); none without `embeddings`."""
+        out: dict[str, Answer] = {}
+        if self.embeddings is None or WORDNET not in self.sources:
+            return out
+        for form in forms:
+            read = None if form in self.vocabulary.groups or not self.wordnet.knows(form) else self.embeddings(form)
+            if read is None or not read.guessed:
+                continue  # not acted on: too weak, or refused as unknown
+            part = self.vocabulary.parts[read.group]
+            if not self.wordnet.senses(form, part) and self.ground(form) is None:
+                said = f"its embedding reads it as {read.group}, but WordNet lists {form} as no {part}"
+                out[form] = Answer(None, WORDNET, said)
+        return out
 
     def table(self, forms: Iterable[str]) -> dict[str, Answer]:
         """Every form of `forms` the lexicons answer, outside the trained words -> its answer: the form's own,
