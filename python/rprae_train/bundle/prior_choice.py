@@ -1,7 +1,7 @@
 """A bundle's neighbour prior, chosen on words outside every fold: a thesaurus's synonyms of the groups.
 
 For each part of speech alone, the commands whose word of that part comes from the thesaurus (the others are
-the groups' base words; synonyms_check) are acted with each word in its slot, as Experiment 2 acts a
+the groups' base words; evaluation.synonym_commands) are acted with each word in its slot, as Experiment 2 acts a
 description (the prior is judged apart from how `act` reads a command), under every draw of a grid, and scored
 by Metric 3's proxy; the part gets the draw that achieves most (no drawing wins ties, then the smaller share).
 Parts are independent: a command with one thesaurus word is drawn only in that word's part.

@@ -1,4 +1,4 @@
-"""Experiments 1 and 2 of the paper for any agent that describes and acts (a checkpoint or a bundle: `agent`).
+"""Experiments 1 and 2 of the paper for any agent that describes and acts (a checkpoint or a bundle: `agents`).
 
 `experiment1` describes every recording; `experiment2` acts every
 description of every recording (all 5 x 5 x 5 synonym combinations, split by

@@ -1,4 +1,4 @@
-"""What an evaluation produces, as one typed definition: the contract between evaluate, reproduce and report.
+"""What an evaluation produces, as one typed definition: the contract between experiments, reproduction and report.
 
 Cells by number of unseen words are keyed "0".."3" (strings, as JSON keeps
 them); a cell without cases is NaN. `check` validates a parsed
@@ -73,7 +73,7 @@ class Grounding(TypedDict):
 
 
 class Evaluation(TypedDict):
-    """`evaluate.report` of any agent on one fold."""
+    """`experiments.report` of any agent on one fold."""
 
     summary: dict[str, SplitSummary]  # per action split
     reenact: Reenact  # every recording
@@ -83,7 +83,7 @@ class Evaluation(TypedDict):
 
 
 class CheckpointEvaluation(Evaluation):
-    """`evaluate.checkpoint_report`: with the checkpoint's run record and the held-out words' grounding."""
+    """`experiments.checkpoint_report`: with the checkpoint's run record and the held-out words' grounding."""
 
     run: dict[str, Any]  # checkpoint.Meta.run_record()
     grounding: list[Grounding]
