@@ -5,9 +5,10 @@
 
 The same operation as ``rprae export ...`` (rprae_train.cli.export_command):
 the embeddings the checkpoint names are loaded again and checked against its
-record, the dataset gives the scenes and the initial posture, and the bundle
-is evaluated by onnxruntime on the checkpoint's fold, the result stored in its
-manifest (about half a minute; --no-evaluation skips it).
+record, the dataset gives the scenes and the initial posture, a checkpoint of
+the default bundle's recipe gets its refusal threshold and neighbour prior, and
+the bundle is evaluated by onnxruntime on the checkpoint's fold, the result
+stored in its manifest (about half a minute; --no-evaluation skips it).
 """
 
 from __future__ import annotations

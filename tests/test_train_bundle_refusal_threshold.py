@@ -8,7 +8,7 @@ import pytest
 import rprae_rt
 from rprae_rt.bundle import read
 from rprae_rt.manifest import Refusal
-from rprae_train.bundle import refusal_threshold
+from rprae_train.bundle import recipe, refusal_threshold
 from rprae_train.bundle.refusal_threshold import Sample
 
 
@@ -63,11 +63,9 @@ def test_an_older_evaluation_without_the_centred_reading_is_refused_by_name():
 
 def test_a_source_of_another_recipe_is_refused_by_name():
     bundle = {"preset": "cpu-refit-arm", "model": "rprae", "embeddings": {"name": "minilm-l6-v2 (50000 words)"}}
-    refusal_threshold.same_recipe(
-        bundle, {**bundle, "fold": 3, "seed": 1}, "fold 3"
-    )  # folds and seeds differ: one recipe
+    recipe.same_recipe(bundle, {**bundle, "fold": 3, "seed": 1}, "fold 3")  # folds and seeds differ: one recipe
     with pytest.raises(ValueError, match="fold 3: not of the bundle's recipe: preset 'cpu', not 'cpu-refit-arm'"):
-        refusal_threshold.same_recipe(bundle, {**bundle, "preset": "cpu"}, "fold 3")
+        recipe.same_recipe(bundle, {**bundle, "preset": "cpu"}, "fold 3")
 
 
 @pytest.mark.nao

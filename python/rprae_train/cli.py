@@ -434,12 +434,25 @@ def register_export(sub: Any) -> None:
         action="store_true",
         help="leave the lexicon table out (words outside the synonym table are then grounded by embeddings alone)",
     )
+    p.add_argument(
+        "--threshold-from",
+        nargs="+",
+        metavar="FOLD",
+        help="choose the refusal threshold on these runs of the recipe, as set-threshold --from does (default: "
+        "the default bundle's, for a checkpoint of its recipe)",
+    )
+    p.add_argument(
+        "--thesaurus",
+        help="choose the neighbour prior on this thesaurus, as set-neighbour-prior does (default: the default "
+        "bundle's, for a checkpoint of its recipe)",
+    )
     p.set_defaults(run=_needs_training_tools(export_command))
 
 
 def export_command(args: argparse.Namespace) -> int:
     from rprae_rt import nao
-    from rprae_train.bundle import export
+    from rprae_rt.bundle import read_manifest
+    from rprae_train.bundle import export, recipe
     from rprae_train.data import embeddings
     from rprae_train.training import checkpoint
 
@@ -448,13 +461,27 @@ def export_command(args: argparse.Namespace) -> int:
             importlib.import_module(name)
     meta = checkpoint.Meta.from_state(checkpoint.read(args.checkpoint), args.checkpoint)
     emb = embeddings.load(args.embeddings) if args.embeddings else embeddings.load_recorded(meta.embeddings["name"])
-    needs_data = not args.no_evaluation or meta.scenes is None
+    default = read_manifest(DEFAULT_BUNDLE / "manifest.json")  # before --out is written: it may be the default
+    needs_data = not args.no_evaluation or meta.scenes is None or args.thesaurus
     recordings = nao.load(args.data) if needs_data else None
+    out = Path(args.out)
     manifest = export.export_bundle(
-        Path(args.checkpoint), emb, recordings, Path(args.out), n_frequent=args.words, encoder=not args.no_word_encoder
+        Path(args.checkpoint), emb, recordings, out, n_frequent=args.words, encoder=not args.no_word_encoder
     )
+    if recipe.carry(out, default, "the default bundle") is None and not (args.threshold_from and args.thesaurus):
+        print(
+            f"{out}: not of the default bundle's recipe: no refusal threshold or neighbour prior unless chosen "
+            "(--threshold-from, --thesaurus)"
+        )
+    if args.threshold_from:
+        _choose_threshold(out, args.threshold_from)
+    print(_threshold_line(out))
     if not args.no_lexicon:
-        print(_lexicon_line(export.add_lexicon(Path(args.out))[1]))
+        print(_lexicon_line(export.add_lexicon(out)[1]))
+    if args.thesaurus:
+        assert recordings is not None
+        _choose_prior(out, args.thesaurus, recordings)
+    print(_prior_source_line(out))
     if recordings is not None and not args.no_evaluation:
         evaluation = export.add_evaluation(manifest, recordings)
         summary, re = evaluation["summary"]["test"], evaluation["reenact"]
@@ -468,6 +495,22 @@ def export_command(args: argparse.Namespace) -> int:
         )
     print(_bundle_line(manifest.parent))
     return 0
+
+
+def _threshold_line(bundle: Path) -> str:
+    from rprae_rt.bundle import read_manifest
+
+    refusal = read_manifest(bundle / "manifest.json").refusal
+    return f"{bundle}: refusal threshold " + (
+        "none" if refusal is None else f"{refusal.threshold:.4f} ({refusal.chosen_on})"
+    )
+
+
+def _prior_source_line(bundle: Path) -> str:
+    from rprae_rt.bundle import read_manifest
+
+    prior = read_manifest(bundle / "manifest.json").neighbour_prior
+    return f"{bundle}: neighbour prior {_prior_line(prior)}" + ("" if prior is None else f" ({prior.chosen_on})")
 
 
 def _bundle_line(folder: Path) -> str:
@@ -599,19 +642,24 @@ def register_set_threshold(sub: Any) -> None:
 
 def set_threshold_command(args: argparse.Namespace) -> int:
     from rprae_rt.bundle import read_manifest
-    from rprae_rt.manifest import Refusal
-    from rprae_train.bundle import refusal_threshold
 
-    target = read_manifest(Path(args.bundle) / "manifest.json").training
-    samples = [s for source in args.folds for s in refusal_threshold.samples(Path(source), target)]
-    threshold, chosen_on = refusal_threshold.choose(samples)
-    refusal_threshold.set_threshold(Path(args.bundle), Refusal(threshold, chosen_on))
-    print(f"{args.bundle}: refusal threshold {threshold:.4f} ({chosen_on})")
+    _choose_threshold(Path(args.bundle), args.folds)
+    print(_threshold_line(Path(args.bundle)))
     if read_manifest(Path(args.bundle) / "manifest.json").lexicon is not None:  # it reads words at the threshold
         from rprae_train.bundle import export
 
         print(_lexicon_line(export.add_lexicon(Path(args.bundle))[1]))
     return 0
+
+
+def _choose_threshold(bundle: Path, folds: list[str]) -> None:
+    from rprae_rt.bundle import read_manifest
+    from rprae_rt.manifest import Refusal
+    from rprae_train.bundle import refusal_threshold
+
+    target = read_manifest(bundle / "manifest.json").training
+    samples = [s for source in folds for s in refusal_threshold.samples(Path(source), target)]
+    refusal_threshold.set_threshold(bundle, Refusal(*refusal_threshold.choose(samples)))
 
 
 def register_set_neighbour_prior(sub: Any) -> None:
@@ -626,25 +674,31 @@ def register_set_neighbour_prior(sub: Any) -> None:
 
 
 def set_neighbour_prior_command(args: argparse.Namespace) -> int:
+    from rprae_rt import nao
+
+    _choose_prior(Path(args.bundle), args.thesaurus, nao.load(args.data))
+    print(f"\n{_prior_source_line(Path(args.bundle))}")
+    return 0
+
+
+def _choose_prior(bundle: Path, thesaurus: str, recordings: Any) -> None:
+    """The neighbour prior chosen on `thesaurus`'s words, written into `bundle`, its trials printed as a table."""
     import dataclasses
 
     import rprae_rt
-    from rprae_rt import nao, reading
+    from rprae_rt import reading
     from rprae_train.bundle import neighbour_prior
     from rprae_train.bundle.export import write_manifest
     from rprae_train.data.synonym_table import GROUPS
 
-    m = rprae_rt.load(args.bundle)
-    found = neighbour_prior.trials(m, reading.thesaurus(Path(args.thesaurus), GROUPS), nao.load(args.data))
+    m = rprae_rt.load(bundle)
+    found = neighbour_prior.trials(m, reading.thesaurus(Path(thesaurus), GROUPS), recordings)
     print("| part of speech | share | temperature | commands | achieved (proxy, words in their slots) |")
     print("|---|---|---|---|---|")
     for t in found:
         print(f"| {t.part} | {t.draw.share:g} | {t.draw.temperature:g} | {t.commands} | {t.achieved:.1%} |")
-    prior = neighbour_prior.choose(found, args.thesaurus)
-    path = Path(args.bundle) / "manifest.json"
-    write_manifest(path, dataclasses.replace(m.manifest, neighbour_prior=prior))
-    print(f"\n{args.bundle}: neighbour prior {_prior_line(prior)} ({prior.chosen_on})")
-    return 0
+    prior = neighbour_prior.choose(found, thesaurus)
+    write_manifest(bundle / "manifest.json", dataclasses.replace(m.manifest, neighbour_prior=prior))
 
 
 def register_probe_embeddings(sub: Any) -> None:

@@ -22,6 +22,7 @@ from rprae_rt.bundle import read_manifest
 from rprae_rt.manifest import Refusal
 from rprae_rt.model import Model
 from rprae_train.bundle.export import write_manifest
+from rprae_train.bundle.recipe import same_recipe
 from rprae_train.evaluation import evaluation_json
 from rprae_train.evaluation.evaluation_json import RunResult
 
@@ -37,9 +38,6 @@ def held_out(model: Model) -> list[Sample]:
     """The synonym-table words `model` was not trained on, each grounded by its nearest trained word."""
     groups = model.manifest.groups
     return [Sample(g.word, g.similarity, groups[g.nearest] == groups[g.word]) for g in vocabulary.held_out(model)]
-
-
-RECIPE = ("preset", "model", "embeddings")  # what makes two runs one recipe, whatever their fold and seed
 
 
 def samples(source: Path, target: dict[str, Any]) -> list[Sample]:
@@ -70,21 +68,6 @@ def evaluated(result: RunResult, source: str) -> list[Sample]:
         Sample(g["word"], g["centred"]["cosine"], group_of(g["centred"]["nearest"]) == g["group"])
         for g in result["grounding"]
     ]
-
-
-def same_recipe(target: dict[str, Any], source: dict[str, Any], where: str) -> None:
-    """ValueError naming `where` when the run record `source` is not of the target bundle's recipe."""
-    differ = [k for k in RECIPE if _recipe_part(target, k) != _recipe_part(source, k)]
-    if differ:
-        raise ValueError(
-            f"{where}: not of the bundle's recipe: "
-            + ", ".join(f"{k} {_recipe_part(source, k)!r}, not {_recipe_part(target, k)!r}" for k in differ)
-        )
-
-
-def _recipe_part(record: dict[str, Any], key: str) -> Any:
-    value = record.get(key)
-    return value.get("name") if isinstance(value, dict) else value
 
 
 def choose(samples: list[Sample]) -> tuple[float, str]:
