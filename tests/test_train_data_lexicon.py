@@ -190,5 +190,6 @@ def test_a_word_wordnet_knows_as_no_word_of_the_part_its_embedding_reads_it_in_i
     )
     assert table["crimson"].group == "red"  # the lexicon grounds it before any embedding
     assert "tables" not in table and "qwzx" not in table  # not guessed; not a word WordNet knows
-    assert table.get("wheat", lexicon.Answer("yellow", "", "")).group == "yellow"  # WordNet has wheat the colour
+    wheat = table.get("wheat")  # WordNet has wheat the colour: grounded yellow or left to its embedding, not refused
+    assert wheat is None or wheat.group == "yellow"
     assert "table" not in lexicon.Lexicon(TABLE_I, moby(), wordnet).table(["table"], guessed)

@@ -41,7 +41,7 @@ class WordEncoder:
         self.dim = dim
         self._cache: OrderedDict[str, np.ndarray] = OrderedDict()
         self._lock = threading.Lock()
-        self._probe()
+        self._probe(ids)
 
     def __call__(self, words: Sequence[str]) -> np.ndarray:
         """`words` -> (len(words), E) float32 vectors."""
@@ -77,9 +77,10 @@ class WordEncoder:
             )
         return vectors.astype(np.float32)
 
-    def _probe(self) -> None:
-        """The vectors have the table's dimension, and every id the tokenizer can give is one the graph embeds."""
-        self._run(self._tokenizer.encode("the").ids, repr("the"))
+    def _probe(self, the: list[int]) -> None:
+        """The vectors have the table's dimension (`the`: the ids of "the"), and every id the tokenizer can give is
+        one the graph embeds."""
+        self._run(the, repr("the"))
         last = self._tokenizer.get_vocab_size() - 1
         try:
             self._run([last], f"{self.tokenizer}'s last token id {last}")
