@@ -1,27 +1,52 @@
-"""rprae_train.bundle.recipe: a bundle of the default bundle's recipe gets its refusal threshold and neighbour
-prior, at export and from `rprae export` with no flags."""
+"""rprae_train.bundle.recipe: a bundle of the default bundle's recipe that holds no word out gets its refusal
+threshold and neighbour prior, at export and from `rprae export` with no flags."""
 
 from __future__ import annotations
 
 import dataclasses
+import json
 import shutil
 from pathlib import Path
 
 import pytest
 
+from rprae_rt import cli
 from rprae_rt.bundle import read, read_manifest
 from rprae_rt.manifest import Draw, NeighbourPrior, Refusal
+from rprae_train import cli as train_cli
 from rprae_train.bundle import recipe
 from rprae_train.bundle.export import write_manifest
 
 pytestmark = pytest.mark.nao
 REFUSAL = Refusal(0.8, "40 held-out Table I words of this recipe")
 PRIOR = NeighbourPrior({"verb": Draw(0.75, 0.05)}, "commands from t.json")
+QUICK = ["--no-evaluation", "--no-lexicon"]
 
 
-def source_bundle(tiny: Path, folder: Path, **training: object) -> Path:
-    """A copy of the bundle folder `tiny` with a threshold and a prior, its run record updated by `training`."""
-    shutil.copytree(tiny, folder)
+@pytest.fixture(scope="module")
+def whole(nao_data, tmp_path_factory) -> tuple[Path, Path]:
+    """(checkpoint, bundle folder): a tiny rPRAE trained a few iterations on every word (fold 0), exported."""
+    from rprae_rt import nao
+    from rprae_train import config
+    from rprae_train.bundle import export
+    from rprae_train.data import embeddings
+    from rprae_train.training import checkpoint, train
+
+    root = tmp_path_factory.mktemp("whole")
+    emb = embeddings.load()
+    sequences = nao.load(nao_data)
+    t = train.Trainer(train.Run("rprae", config.preset("tiny", embed_dim=emb.dim), 0, 0, emb), sequences)
+    for _ in range(5):
+        t.step()
+    ckpt = root / "checkpoint.pt"
+    checkpoint.save(ckpt, t.state())
+    export.export_bundle(ckpt, emb, sequences, root / "bundle", n_frequent=300)
+    return ckpt, root / "bundle"
+
+
+def source_bundle(bundle: Path, folder: Path, **training: object) -> Path:
+    """A copy of the bundle folder `bundle` with a threshold and a prior, its run record updated by `training`."""
+    shutil.copytree(bundle, folder)
     m = read_manifest(folder / "manifest.json")
     record = {**m.training, **training}
     write_manifest(
@@ -30,96 +55,106 @@ def source_bundle(tiny: Path, folder: Path, **training: object) -> Path:
     return folder
 
 
-def test_a_re_export_of_the_same_model_gets_the_threshold_and_prior_as_they_are(tiny_bundle, tmp_path):
-    source = source_bundle(tiny_bundle[1], tmp_path / "default")
+def carried(bundle: Path, source: Path, tmp_path: Path) -> tuple[str | None, Path]:
     target = tmp_path / "b"
-    shutil.copytree(tiny_bundle[1], target)
-    recipe.carry(target, read_manifest(source / "manifest.json"), "default")
+    shutil.copytree(bundle, target)
+    return recipe.carry(target, read_manifest(source / "manifest.json"), "the default bundle"), target
+
+
+def test_a_re_export_of_the_same_model_gets_the_threshold_and_prior_as_they_are(whole, tmp_path):
+    why, target = carried(whole[1], source_bundle(whole[1], tmp_path / "default"), tmp_path)
     manifest = read(target).manifest  # every checksum still holds
-    assert manifest.refusal == REFUSAL and manifest.neighbour_prior == PRIOR
+    assert why is None and manifest.refusal == REFUSAL and manifest.neighbour_prior == PRIOR
 
 
-def test_another_model_of_the_recipe_says_its_prior_was_chosen_on_another_bundle(tiny_bundle, tmp_path):
-    source = source_bundle(tiny_bundle[1], tmp_path / "default", seed=7, fold=0)
-    target = tmp_path / "b"
-    shutil.copytree(tiny_bundle[1], target)
-    manifest = recipe.carry(target, read_manifest(source / "manifest.json"), "default")
-    assert manifest is not None and manifest.refusal == REFUSAL  # chosen on the recipe's folds: as it is
-    assert manifest.neighbour_prior == dataclasses.replace(
-        PRIOR, chosen_on="commands from t.json (on default, of this recipe)"
+def test_another_model_of_the_recipe_names_the_one_its_prior_was_chosen_on_once(whole, tmp_path):
+    source = source_bundle(whole[1], tmp_path / "default", seed=7)
+    why, target = carried(whole[1], source, tmp_path)
+    manifest = read_manifest(target / "manifest.json")
+    assert why is None and manifest.refusal == REFUSAL  # chosen on the recipe's folds: as it is
+    run = f"seed 7, fold 0, iteration {manifest.training['iteration']}"
+    note = f"commands from t.json (chosen on the default bundle: {run})"
+    assert manifest.neighbour_prior == dataclasses.replace(PRIOR, chosen_on=note)
+    again = tmp_path / "again"
+    shutil.copytree(whole[1], again)
+    write_manifest(
+        again / "manifest.json",
+        dataclasses.replace(read_manifest(again / "manifest.json"), training={**manifest.training, "seed": 8}),
     )
+    assert recipe.carry(again, manifest, "b") is None
+    assert read_manifest(again / "manifest.json").neighbour_prior == manifest.neighbour_prior
 
 
-def test_a_bundle_of_another_recipe_is_left_as_it_is(tiny_bundle, tmp_path):
-    source = source_bundle(tiny_bundle[1], tmp_path / "default", preset="cpu-refit-arm")
-    target = tmp_path / "b"
-    shutil.copytree(tiny_bundle[1], target)
-    before = (target / "manifest.json").read_bytes()
-    assert recipe.carry(target, read_manifest(source / "manifest.json"), "default") is None
+def test_a_bundle_of_another_recipe_is_left_as_it_is(whole, tmp_path):
+    source = source_bundle(whole[1], tmp_path / "default", preset="cpu-refit-arm")
+    before = (whole[1] / "manifest.json").read_bytes()
+    why, target = carried(whole[1], source, tmp_path)
+    assert why == "is not of the recipe of the default bundle (preset 'tiny', not 'cpu-refit-arm')"
     assert (target / "manifest.json").read_bytes() == before
 
 
-def test_export_with_no_flags_gives_a_checkpoint_of_the_default_recipe_its_threshold_and_prior(
-    tiny_bundle, tmp_path, monkeypatch, capsys
-):
-    from rprae_rt import cli
-    from rprae_train import cli as train_cli
+def test_a_fold_model_is_left_without_as_its_held_out_words_chose_the_threshold(whole, tiny_bundle, tmp_path):
+    why, target = carried(tiny_bundle[1], source_bundle(whole[1], tmp_path / "default"), tmp_path)
+    assert why == "holds out 8 words (fold 2), as the models that chose them"
+    manifest = read(target).manifest
+    assert manifest.refusal is None and manifest.neighbour_prior is None
 
-    ckpt, tiny = tiny_bundle
-    monkeypatch.setattr(train_cli, "DEFAULT_BUNDLE", source_bundle(tiny, tmp_path / "default"))
+
+def test_export_with_no_flags_gives_a_model_of_the_default_recipe_its_threshold_and_prior(
+    whole, tmp_path, monkeypatch, capsys
+):
+    ckpt, bundle = whole
+    monkeypatch.setattr(train_cli, "DEFAULT_BUNDLE", source_bundle(bundle, tmp_path / "default"))
     out = tmp_path / "b"
-    assert cli.main(["export", "--checkpoint", str(ckpt), "--out", str(out), "--no-evaluation", "--no-lexicon"]) == 0
+    assert cli.main(["export", "--checkpoint", str(ckpt), "--out", str(out), *QUICK]) == 0
     manifest = read(out).manifest
     assert manifest.refusal == REFUSAL and manifest.neighbour_prior == PRIOR
     said = capsys.readouterr().out
     assert f"{out}: refusal threshold 0.8000 ({REFUSAL.chosen_on})" in said
-    assert f"{out}: neighbour prior verb 0.75/0.05 ({PRIOR.chosen_on})" in said
+    assert f"{out}: neighbour prior verb 0.75/0.05 ({PRIOR.chosen_on})" in said and "not carried" not in said
 
 
-def test_export_into_the_default_bundle_itself_keeps_its_threshold_and_prior(tiny_bundle, tmp_path, monkeypatch):
-    from rprae_rt import cli
-    from rprae_train import cli as train_cli
-
-    ckpt, tiny = tiny_bundle
-    default = source_bundle(tiny, tmp_path / "default")
+def test_export_into_the_default_bundle_itself_keeps_its_threshold_and_prior(whole, tmp_path, monkeypatch):
+    ckpt, bundle = whole
+    default = source_bundle(bundle, tmp_path / "default")
     monkeypatch.setattr(train_cli, "DEFAULT_BUNDLE", default)
-    assert (
-        cli.main(["export", "--checkpoint", str(ckpt), "--out", str(default), "--no-evaluation", "--no-lexicon"]) == 0
-    )
+    assert cli.main(["export", "--checkpoint", str(ckpt), "--out", str(default), *QUICK]) == 0
     manifest = read(default).manifest
     assert manifest.refusal == REFUSAL and manifest.neighbour_prior == PRIOR
 
 
-def test_export_names_a_checkpoint_of_another_recipe_and_writes_neither(tiny_bundle, tmp_path, capsys):
-    from rprae_rt import cli
-
+def test_export_chooses_the_threshold_on_the_fold_bundles_it_is_given(
+    whole, tiny_bundle, tmp_path, monkeypatch, capsys
+):
+    ckpt, bundle = whole
+    monkeypatch.setattr(train_cli, "DEFAULT_BUNDLE", source_bundle(bundle, tmp_path / "default", preset="cpu"))
     out = tmp_path / "b"
-    ckpt = tiny_bundle[0]
-    assert cli.main(["export", "--checkpoint", str(ckpt), "--out", str(out), "--no-evaluation", "--no-lexicon"]) == 0
+    assert (
+        cli.main(
+            ["export", "--checkpoint", str(ckpt), "--out", str(out), *QUICK, "--threshold-from", str(tiny_bundle[1])]
+        )
+        == 0
+    )
     manifest = read(out).manifest
-    assert manifest.refusal is None and manifest.neighbour_prior is None
+    assert manifest.refusal is not None and manifest.refusal.chosen_on.startswith("8 held-out Table I words")
+    assert manifest.neighbour_prior is None
     said = capsys.readouterr().out
-    assert f"{out}: not of the default bundle's recipe" in said and f"{out}: refusal threshold none" in said
+    assert "the default bundle's threshold and prior are not carried; choose them with --thesaurus\n" in said
 
 
-def test_export_chooses_the_threshold_on_the_runs_it_is_given(reproduction, tiny_bundle, tmp_path, monkeypatch):
-    import json
-
-    from rprae_rt import cli
-    from rprae_train import cli as train_cli
-
-    ckpt, tiny = tiny_bundle
-    monkeypatch.setattr(train_cli, "DEFAULT_BUNDLE", source_bundle(tiny, tmp_path / "default"))
-    result = json.loads((reproduction / "runs" / "rprae-glove-6b-50d-fold4-seed0" / "evaluation.json").read_text())
-    result["grounding"] = [
-        {"word": w, "group": g, "centred": {"nearest": n, "cosine": c}}
-        for w, g, n, c in [("shove", "push", "push", 0.9), ("drag", "pull", "red", 0.6)]
-    ]
-    evaluation = tmp_path / "evaluation.json"
-    evaluation.write_text(json.dumps(result))
+def test_export_refuses_a_bad_source_before_it_writes_anything(whole, tiny_bundle, tmp_path, monkeypatch, capsys):
+    ckpt = whole[0]
     out = tmp_path / "b"
-    args = ["export", "--checkpoint", str(ckpt), "--out", str(out), "--no-evaluation", "--no-lexicon"]
-    assert cli.main([*args, "--threshold-from", str(evaluation)]) == 0
-    manifest = read(out).manifest
-    assert manifest.refusal is not None and manifest.refusal.threshold == 0.75  # between 0.6 and 0.9
-    assert manifest.neighbour_prior == PRIOR  # not chosen here: the recipe's
+    other = source_bundle(tiny_bundle[1], tmp_path / "other", preset="cpu")
+    assert (
+        cli.main(["export", "--checkpoint", str(ckpt), "--out", str(out), *QUICK, "--threshold-from", str(other)]) == 2
+    )
+    assert "not of the bundle's recipe: preset 'cpu', not 'tiny'" in capsys.readouterr().err
+    thesaurus = tmp_path / "t.json"
+    thesaurus.write_text(json.dumps({"groups": {"push": ["nudge"]}}))
+    monkeypatch.delenv("RPRAE_DATA", raising=False)
+    assert (
+        cli.main(["export", "--checkpoint", str(ckpt), "--out", str(out), *QUICK, "--thesaurus", str(thesaurus)]) == 2
+    )
+    assert "--thesaurus acts its commands on the NAO recordings: give --data" in capsys.readouterr().err
+    assert not out.exists()

@@ -77,10 +77,10 @@ class WordEncoder:
             )
         return vectors.astype(np.float32)
 
-    def _probe(self, the: list[int]) -> None:
-        """The vectors have the table's dimension (`the`: the ids of "the"), and every id the tokenizer can give is
-        one the graph embeds."""
-        self._run(the, repr("the"))
+    def _probe(self, the_ids: list[int]) -> None:
+        """The vectors have the table's dimension (`the_ids`: the ids of "the"), and every id the tokenizer can
+        give is one the graph embeds."""
+        self._run(the_ids, repr("the"))
         last = self._tokenizer.get_vocab_size() - 1
         try:
             self._run([last], f"{self.tokenizer}'s last token id {last}")

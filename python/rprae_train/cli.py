@@ -8,6 +8,7 @@ This module imports nothing heavy: torch and the rest load when a command runs.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import importlib
 import sys
 from collections.abc import Callable
@@ -450,9 +451,11 @@ def register_export(sub: Any) -> None:
 
 
 def export_command(args: argparse.Namespace) -> int:
+    import os
+
     from rprae_rt import nao
     from rprae_rt.bundle import read_manifest
-    from rprae_train.bundle import export, recipe
+    from rprae_train.bundle import export
     from rprae_train.data import embeddings
     from rprae_train.training import checkpoint
 
@@ -462,39 +465,69 @@ def export_command(args: argparse.Namespace) -> int:
     meta = checkpoint.Meta.from_state(checkpoint.read(args.checkpoint), args.checkpoint)
     emb = embeddings.load(args.embeddings) if args.embeddings else embeddings.load_recorded(meta.embeddings["name"])
     default = read_manifest(DEFAULT_BUNDLE / "manifest.json")  # before --out is written: it may be the default
+    chosen = Chosen(  # read before anything is written: a bad source is named first
+        _threshold_samples(args.threshold_from, meta.run_record()) if args.threshold_from else None,
+        (args.thesaurus, _thesaurus(args.thesaurus)) if args.thesaurus else None,
+    )
+    if args.thesaurus and not (args.data or os.environ.get("RPRAE_DATA")):
+        raise ValueError("--thesaurus acts its commands on the NAO recordings: give --data (or set RPRAE_DATA)")
     needs_data = not args.no_evaluation or meta.scenes is None or args.thesaurus
     recordings = nao.load(args.data) if needs_data else None
     out = Path(args.out)
     manifest = export.export_bundle(
         Path(args.checkpoint), emb, recordings, out, n_frequent=args.words, encoder=not args.no_word_encoder
     )
-    if recipe.carry(out, default, "the default bundle") is None and not (args.threshold_from and args.thesaurus):
-        print(
-            f"{out}: not of the default bundle's recipe: no refusal threshold or neighbour prior unless chosen "
-            "(--threshold-from, --thesaurus)"
-        )
-    if args.threshold_from:
-        _choose_threshold(out, args.threshold_from)
-    print(_threshold_line(out))
-    if not args.no_lexicon:
-        print(_lexicon_line(export.add_lexicon(out)[1]))
-    if args.thesaurus:
-        assert recordings is not None
-        _choose_prior(out, args.thesaurus, recordings)
-    print(_prior_source_line(out))
+    _recipe_settings(out, default, chosen, recordings, lexicon=not args.no_lexicon)
     if recordings is not None and not args.no_evaluation:
-        evaluation = export.add_evaluation(manifest, recordings)
-        summary, re = evaluation["summary"]["test"], evaluation["reenact"]
-        print(
-            f"reenactment (every recording): verb and arm {re['movement']:.3f}, speed {re['speed']:.3f}, "
-            f"dtw {re['dtw']:.3f}, still arm {re['still']:.3f}"
-        )
-        print(
-            f"evaluation (test actions, 0 unseen words): experiment1 {summary['experiment1']:.3f}, "
-            + ", ".join(f"{k} {summary[k]['0']:.3f}" for k in ("dtw", "speed", "proxy"))
-        )
+        _print_evaluation(export.add_evaluation(manifest, recordings))
     print(_bundle_line(manifest.parent))
     return 0
+
+
+@dataclasses.dataclass(frozen=True)
+class Chosen:
+    """What `rprae export` was given to choose a bundle's threshold and prior on, instead of the recipe's."""
+
+    threshold: list[Any] | None  # refusal_threshold.Sample
+    thesaurus: tuple[str, dict[str, list[str]]] | None  # its path, its words by group
+
+
+def _recipe_settings(out: Path, default: Any, chosen: Chosen, recordings: Any, lexicon: bool) -> None:
+    """The bundle `out`'s refusal threshold (chosen, else the default bundle's `default` where it is of its
+    recipe), then its lexicon, which reads words at the threshold, then its neighbour prior, likewise."""
+    from rprae_train.bundle import export, recipe
+
+    why = recipe.carry(out, default, "the default bundle")
+    if chosen.threshold is not None:
+        _set_threshold(out, chosen.threshold)
+    print(_threshold_line(out))
+    if lexicon:
+        print(_lexicon_line(export.add_lexicon(out)[1]))
+    if chosen.thesaurus is not None:
+        _choose_prior(out, *chosen.thesaurus, recordings)
+    print(_prior_source_line(out))
+    left = [
+        flag
+        for flag, given in (("--threshold-from", chosen.threshold), ("--thesaurus", chosen.thesaurus))
+        if given is None
+    ]
+    if why is not None and left:
+        print(
+            f"{out} {why}: the default bundle's threshold and prior are not carried; "
+            f"choose them with {' and '.join(left)}"
+        )
+
+
+def _print_evaluation(evaluation: dict[str, Any]) -> None:
+    summary, re = evaluation["summary"]["test"], evaluation["reenact"]
+    print(
+        f"reenactment (every recording): verb and arm {re['movement']:.3f}, speed {re['speed']:.3f}, "
+        f"dtw {re['dtw']:.3f}, still arm {re['still']:.3f}"
+    )
+    print(
+        f"evaluation (test actions, 0 unseen words): experiment1 {summary['experiment1']:.3f}, "
+        + ", ".join(f"{k} {summary[k]['0']:.3f}" for k in ("dtw", "speed", "proxy"))
+    )
 
 
 def _threshold_line(bundle: Path) -> str:
@@ -643,22 +676,27 @@ def register_set_threshold(sub: Any) -> None:
 def set_threshold_command(args: argparse.Namespace) -> int:
     from rprae_rt.bundle import read_manifest
 
-    _choose_threshold(Path(args.bundle), args.folds)
-    print(_threshold_line(Path(args.bundle)))
-    if read_manifest(Path(args.bundle) / "manifest.json").lexicon is not None:  # it reads words at the threshold
+    bundle = Path(args.bundle)
+    _set_threshold(bundle, _threshold_samples(args.folds, read_manifest(bundle / "manifest.json").training))
+    print(_threshold_line(bundle))
+    if read_manifest(bundle / "manifest.json").lexicon is not None:  # it reads words at the threshold
         from rprae_train.bundle import export
 
-        print(_lexicon_line(export.add_lexicon(Path(args.bundle))[1]))
+        print(_lexicon_line(export.add_lexicon(bundle)[1]))
     return 0
 
 
-def _choose_threshold(bundle: Path, folds: list[str]) -> None:
-    from rprae_rt.bundle import read_manifest
+def _threshold_samples(folds: list[str], target: dict[str, Any]) -> list[Any]:
+    """The held-out words of the runs or bundles `folds`, each refused unless of the run record `target`'s recipe."""
+    from rprae_train.bundle import refusal_threshold
+
+    return [s for source in folds for s in refusal_threshold.samples(Path(source), target)]
+
+
+def _set_threshold(bundle: Path, samples: list[Any]) -> None:
     from rprae_rt.manifest import Refusal
     from rprae_train.bundle import refusal_threshold
 
-    target = read_manifest(bundle / "manifest.json").training
-    samples = [s for source in folds for s in refusal_threshold.samples(Path(source), target)]
     refusal_threshold.set_threshold(bundle, Refusal(*refusal_threshold.choose(samples)))
 
 
@@ -676,28 +714,32 @@ def register_set_neighbour_prior(sub: Any) -> None:
 def set_neighbour_prior_command(args: argparse.Namespace) -> int:
     from rprae_rt import nao
 
-    _choose_prior(Path(args.bundle), args.thesaurus, nao.load(args.data))
+    _choose_prior(Path(args.bundle), args.thesaurus, _thesaurus(args.thesaurus), nao.load(args.data))
     print(f"\n{_prior_source_line(Path(args.bundle))}")
     return 0
 
 
-def _choose_prior(bundle: Path, thesaurus: str, recordings: Any) -> None:
-    """The neighbour prior chosen on `thesaurus`'s words, written into `bundle`, its trials printed as a table."""
-    import dataclasses
-
-    import rprae_rt
+def _thesaurus(path: str) -> dict[str, list[str]]:
     from rprae_rt import reading
-    from rprae_train.bundle import neighbour_prior
-    from rprae_train.bundle.export import write_manifest
     from rprae_train.data.synonym_table import GROUPS
 
+    return reading.thesaurus(Path(path), GROUPS)
+
+
+def _choose_prior(bundle: Path, source: str, thesaurus: dict[str, list[str]], recordings: Any) -> None:
+    """The neighbour prior chosen on `thesaurus`'s words (read from `source`), written into `bundle`, its trials
+    printed as a table."""
+    import rprae_rt
+    from rprae_train.bundle import neighbour_prior
+    from rprae_train.bundle.export import write_manifest
+
     m = rprae_rt.load(bundle)
-    found = neighbour_prior.trials(m, reading.thesaurus(Path(thesaurus), GROUPS), recordings)
+    found = neighbour_prior.trials(m, thesaurus, recordings)
     print("| part of speech | share | temperature | commands | achieved (proxy, words in their slots) |")
     print("|---|---|---|---|---|")
     for t in found:
         print(f"| {t.part} | {t.draw.share:g} | {t.draw.temperature:g} | {t.commands} | {t.achieved:.1%} |")
-    prior = neighbour_prior.choose(found, thesaurus)
+    prior = neighbour_prior.choose(found, source)
     write_manifest(bundle / "manifest.json", dataclasses.replace(m.manifest, neighbour_prior=prior))
 
 

@@ -1,7 +1,8 @@
 """What a bundle takes from its recipe rather than from its own weights: the refusal threshold, chosen on the
 recipe's fold runs (rprae_train.bundle.refusal_threshold), and the neighbour prior, chosen on a bundle of the
 recipe (rprae_train.bundle.neighbour_prior). `rprae export` carries both from the default bundle into a bundle of
-its recipe, so that exporting the default bundle's checkpoint gives the default bundle in one command.
+its recipe that holds no word out, so that exporting the default bundle's checkpoint gives the default bundle in
+one command.
 """
 
 from __future__ import annotations
@@ -31,22 +32,29 @@ def same_recipe(target: dict[str, Any], source: dict[str, Any], where: str) -> N
 
 
 def _part(record: dict[str, Any], key: str) -> Any:
+    """A record's `key`; for the embeddings, their name (a record also stores their dimension and sha256)."""
     value = record.get(key)
     return value.get("name") if isinstance(value, dict) else value
 
 
-def carry(bundle: Path, given: Manifest, name: str) -> Manifest | None:
+def carry(bundle: Path, given: Manifest, name: str) -> str | None:
     """Give the bundle folder `bundle` the refusal threshold and neighbour prior of `given`, the manifest of the
-    bundle `name` (read before `bundle` was written: they may be one folder), when both are of one recipe
-    (written atomically); returns the manifest written, None when the recipes differ. The prior was chosen on
-    that bundle itself: a bundle of another model says so in its `chosen_on`."""
+    bundle `name` (read before `bundle` was written: they may be one folder), when both are of one recipe and
+    `bundle` holds no word out; returns why not, None when carried. A fold's model is left without: the
+    threshold was chosen on the folds' held-out words, its own among them. The prior was chosen on the bundle
+    `given` describes: carried to another model, its `chosen_on` names that one (once, however often carried)."""
     path = bundle / "manifest.json"
     target = read_manifest(path)
-    if differences(target.training, given.training):
-        return None
+    if differ := differences(given.training, target.training):
+        return f"is not of the recipe of {name} ({', '.join(differ)})"
+    if held_out := set(target.groups) - set(target.trained_words):
+        return f"holds out {len(held_out)} words (fold {target.training.get('fold')}), as the models that chose them"
     prior = given.neighbour_prior
-    if prior is not None and target.training != given.training:
-        prior = dataclasses.replace(prior, chosen_on=f"{prior.chosen_on} (on {name}, of this recipe)")
-    manifest = dataclasses.replace(target, refusal=given.refusal, neighbour_prior=prior)
-    write_manifest(path, manifest)
-    return manifest
+    if prior is not None and target.training != given.training and CHOSEN_ON not in prior.chosen_on:
+        run = ", ".join(f"{k} {given.training.get(k)}" for k in ("seed", "fold", "iteration"))
+        prior = dataclasses.replace(prior, chosen_on=f"{prior.chosen_on}{CHOSEN_ON}{name}: {run})")
+    write_manifest(path, dataclasses.replace(target, refusal=given.refusal, neighbour_prior=prior))
+    return None
+
+
+CHOSEN_ON = " (chosen on "
