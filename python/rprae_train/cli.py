@@ -412,7 +412,11 @@ def register_export(sub: Any) -> None:
     )
     p.add_argument("--checkpoint", required=True)
     p.add_argument("--out", required=True, help="the bundle folder to write")
-    p.add_argument("--data", help="the NAO dataset (for scenes and the initial posture); default $RPRAE_DATA")
+    p.add_argument(
+        "--data",
+        help="the NAO dataset (for the evaluation, --thesaurus, and the scenes of an older checkpoint); "
+        "default $RPRAE_DATA",
+    )
     p.add_argument("--embeddings", help="where the checkpoint's embeddings are (default: the name it records)")
     p.add_argument(
         "--words",
@@ -439,13 +443,15 @@ def register_export(sub: Any) -> None:
         "--threshold-from",
         nargs="+",
         metavar="FOLD",
-        help="choose the refusal threshold on these runs of the recipe, as set-threshold --from does (default: "
-        "the default bundle's, for a checkpoint of its recipe)",
+        help="choose the refusal threshold on these fold runs of the recipe (evaluation.json files or bundles), "
+        "as set-threshold --from does (default: the default bundle's, for a model of its recipe trained on every "
+        "word)",
     )
     p.add_argument(
         "--thesaurus",
-        help="choose the neighbour prior on this thesaurus, as set-neighbour-prior does (default: the default "
-        "bundle's, for a checkpoint of its recipe)",
+        metavar="FILE",
+        help="choose the neighbour prior on this thesaurus's words, as set-neighbour-prior does (needs --data; "
+        "default: the default bundle's, for a model of its recipe trained on every word)",
     )
     p.set_defaults(run=_needs_training_tools(export_command))
 
