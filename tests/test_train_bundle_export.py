@@ -235,3 +235,18 @@ def test_a_bundle_given_a_lexicon_grounds_words_outside_its_table_through_its_tr
     with pytest.raises(ValueError, match="'blue': WordNet: blue .* is a kind of chromatic color"):
         model.act("push blue fast")
     assert model.lexicon is not None and not set(model.lexicon.words()) & set(after["groups"])  # the table's own
+
+
+def test_an_export_over_a_bundle_leaves_none_of_its_files_that_the_manifest_does_not_list(tiny_bundle, tmp_path):
+    import shutil
+
+    from rprae_train.data import embeddings
+
+    ckpt, bundle = tiny_bundle
+    out = tmp_path / "b"
+    shutil.copytree(bundle, out)
+    for name in ("word_encoder.onnx", "tokenizer.json", "lexicon.json.gz"):
+        (out / name).write_bytes(b"an earlier export's")
+    export.export_bundle(ckpt, embeddings.load(), None, out, n_frequent=300)
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert set(manifest["files"]) == {p.name for p in out.iterdir()} - {"manifest.json"}

@@ -243,6 +243,8 @@ def export_bundle(
             )
         scenes, posture = nao.scenes(recordings), nao.initial_posture(recordings)
     out.mkdir(parents=True, exist_ok=True)
+    for optional in (word_encoder.GRAPH, word_encoder.TOKENIZER, LEXICON):  # an earlier export's, in this folder
+        (out / optional).unlink(missing_ok=True)
     graphs = _graphs(model)
     assert tuple(graphs) == GRAPHS, "the runtime expects these graphs"
     with torch.no_grad(), warnings.catch_warnings():
