@@ -64,25 +64,36 @@ def reference_dtw(x: np.ndarray, y: np.ndarray, local: str = "euclidean", window
     return float(np.sqrt(acc[n, m]) if local == "sqeuclidean" else acc[n, m])
 
 
-@pytest.fixture(scope="session")
-def tiny_bundle(nao_data, tmp_path_factory) -> tuple[Path, Path]:
-    """(checkpoint, bundle folder): a tiny rPRAE trained a few iterations on fold 2 of the real data, exported."""
+def _tiny_export(nao_data: Path, root: Path, fold: int) -> tuple[Path, Path]:
+    """(checkpoint, bundle folder) in `root`: a tiny rPRAE trained a few iterations on `fold` of the real data,
+    exported."""
     from rprae_rt import nao
     from rprae_train import config
     from rprae_train.bundle import export
     from rprae_train.data import embeddings
     from rprae_train.training import checkpoint, train
 
-    root = tmp_path_factory.mktemp("bundle")
     emb = embeddings.load()
     sequences = nao.load(nao_data)
-    t = train.Trainer(train.Run("rprae", config.preset("tiny", embed_dim=emb.dim), 2, 0, emb), sequences)
+    t = train.Trainer(train.Run("rprae", config.preset("tiny", embed_dim=emb.dim), fold, 0, emb), sequences)
     for _ in range(5):
         t.step()
     ckpt = root / "checkpoint.pt"
     checkpoint.save(ckpt, t.state())
     export.export_bundle(ckpt, emb, sequences, root / "bundle", n_frequent=300)
     return ckpt, root / "bundle"
+
+
+@pytest.fixture(scope="session")
+def tiny_bundle(nao_data, tmp_path_factory) -> tuple[Path, Path]:
+    """(checkpoint, bundle folder): a tiny rPRAE trained a few iterations on fold 2 of the real data, exported."""
+    return _tiny_export(nao_data, tmp_path_factory.mktemp("bundle"), 2)
+
+
+@pytest.fixture(scope="session")
+def tiny_whole_bundle(nao_data, tmp_path_factory) -> tuple[Path, Path]:
+    """(checkpoint, bundle folder): the same on every word (fold 0), which holds no word out."""
+    return _tiny_export(nao_data, tmp_path_factory.mktemp("whole"), 0)
 
 
 @pytest.fixture(scope="session")

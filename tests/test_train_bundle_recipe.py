@@ -23,27 +23,6 @@ PRIOR = NeighbourPrior({"verb": Draw(0.75, 0.05)}, "commands from t.json")
 QUICK = ["--no-evaluation", "--no-lexicon"]
 
 
-@pytest.fixture(scope="module")
-def whole(nao_data, tmp_path_factory) -> tuple[Path, Path]:
-    """(checkpoint, bundle folder): a tiny rPRAE trained a few iterations on every word (fold 0), exported."""
-    from rprae_rt import nao
-    from rprae_train import config
-    from rprae_train.bundle import export
-    from rprae_train.data import embeddings
-    from rprae_train.training import checkpoint, train
-
-    root = tmp_path_factory.mktemp("whole")
-    emb = embeddings.load()
-    sequences = nao.load(nao_data)
-    t = train.Trainer(train.Run("rprae", config.preset("tiny", embed_dim=emb.dim), 0, 0, emb), sequences)
-    for _ in range(5):
-        t.step()
-    ckpt = root / "checkpoint.pt"
-    checkpoint.save(ckpt, t.state())
-    export.export_bundle(ckpt, emb, sequences, root / "bundle", n_frequent=300)
-    return ckpt, root / "bundle"
-
-
 def source_bundle(bundle: Path, folder: Path, **training: object) -> Path:
     """A copy of the bundle folder `bundle` with a threshold and a prior, its run record updated by `training`."""
     shutil.copytree(bundle, folder)
@@ -61,22 +40,22 @@ def carried(bundle: Path, source: Path, tmp_path: Path) -> tuple[str | None, Pat
     return recipe.carry(target, read_manifest(source / "manifest.json"), "the default bundle"), target
 
 
-def test_a_re_export_of_the_same_model_gets_the_threshold_and_prior_as_they_are(whole, tmp_path):
-    why, target = carried(whole[1], source_bundle(whole[1], tmp_path / "default"), tmp_path)
+def test_a_re_export_of_the_same_model_gets_the_threshold_and_prior_as_they_are(tiny_whole_bundle, tmp_path):
+    why, target = carried(tiny_whole_bundle[1], source_bundle(tiny_whole_bundle[1], tmp_path / "default"), tmp_path)
     manifest = read(target).manifest  # every checksum still holds
     assert why is None and manifest.refusal == REFUSAL and manifest.neighbour_prior == PRIOR
 
 
-def test_another_model_of_the_recipe_names_the_one_its_prior_was_chosen_on_once(whole, tmp_path):
-    source = source_bundle(whole[1], tmp_path / "default", seed=7)
-    why, target = carried(whole[1], source, tmp_path)
+def test_another_model_of_the_recipe_names_the_one_its_prior_was_chosen_on_once(tiny_whole_bundle, tmp_path):
+    source = source_bundle(tiny_whole_bundle[1], tmp_path / "default", seed=7)
+    why, target = carried(tiny_whole_bundle[1], source, tmp_path)
     manifest = read_manifest(target / "manifest.json")
     assert why is None and manifest.refusal == REFUSAL  # chosen on the recipe's folds: as it is
     run = f"seed 7, fold 0, iteration {manifest.training['iteration']}"
     note = f"commands from t.json (chosen on the default bundle: {run})"
     assert manifest.neighbour_prior == dataclasses.replace(PRIOR, chosen_on=note)
     again = tmp_path / "again"
-    shutil.copytree(whole[1], again)
+    shutil.copytree(tiny_whole_bundle[1], again)
     write_manifest(
         again / "manifest.json",
         dataclasses.replace(read_manifest(again / "manifest.json"), training={**manifest.training, "seed": 8}),
@@ -85,25 +64,27 @@ def test_another_model_of_the_recipe_names_the_one_its_prior_was_chosen_on_once(
     assert read_manifest(again / "manifest.json").neighbour_prior == manifest.neighbour_prior
 
 
-def test_a_bundle_of_another_recipe_is_left_as_it_is(whole, tmp_path):
-    source = source_bundle(whole[1], tmp_path / "default", preset="cpu-refit-arm")
-    before = (whole[1] / "manifest.json").read_bytes()
-    why, target = carried(whole[1], source, tmp_path)
+def test_a_bundle_of_another_recipe_is_left_as_it_is(tiny_whole_bundle, tmp_path):
+    source = source_bundle(tiny_whole_bundle[1], tmp_path / "default", preset="cpu-refit-arm")
+    before = (tiny_whole_bundle[1] / "manifest.json").read_bytes()
+    why, target = carried(tiny_whole_bundle[1], source, tmp_path)
     assert why == "is not of the recipe of the default bundle (preset 'tiny', not 'cpu-refit-arm')"
     assert (target / "manifest.json").read_bytes() == before
 
 
-def test_a_fold_model_is_left_without_as_its_held_out_words_chose_the_threshold(whole, tiny_bundle, tmp_path):
-    why, target = carried(tiny_bundle[1], source_bundle(whole[1], tmp_path / "default"), tmp_path)
+def test_a_fold_model_is_left_without_as_its_held_out_words_chose_the_threshold(
+    tiny_whole_bundle, tiny_bundle, tmp_path
+):
+    why, target = carried(tiny_bundle[1], source_bundle(tiny_whole_bundle[1], tmp_path / "default"), tmp_path)
     assert why == "holds out 8 words (fold 2), as the models that chose them"
     manifest = read(target).manifest
     assert manifest.refusal is None and manifest.neighbour_prior is None
 
 
 def test_export_with_no_flags_gives_a_model_of_the_default_recipe_its_threshold_and_prior(
-    whole, tmp_path, monkeypatch, capsys
+    tiny_whole_bundle, tmp_path, monkeypatch, capsys
 ):
-    ckpt, bundle = whole
+    ckpt, bundle = tiny_whole_bundle
     monkeypatch.setattr(train_cli, "DEFAULT_BUNDLE", source_bundle(bundle, tmp_path / "default"))
     out = tmp_path / "b"
     assert cli.main(["export", "--checkpoint", str(ckpt), "--out", str(out), *QUICK]) == 0
@@ -114,8 +95,8 @@ def test_export_with_no_flags_gives_a_model_of_the_default_recipe_its_threshold_
     assert f"{out}: neighbour prior verb 0.75/0.05 ({PRIOR.chosen_on})" in said and "not carried" not in said
 
 
-def test_export_into_the_default_bundle_itself_keeps_its_threshold_and_prior(whole, tmp_path, monkeypatch):
-    ckpt, bundle = whole
+def test_export_into_the_default_bundle_itself_keeps_its_threshold_and_prior(tiny_whole_bundle, tmp_path, monkeypatch):
+    ckpt, bundle = tiny_whole_bundle
     default = source_bundle(bundle, tmp_path / "default")
     monkeypatch.setattr(train_cli, "DEFAULT_BUNDLE", default)
     assert cli.main(["export", "--checkpoint", str(ckpt), "--out", str(default), *QUICK]) == 0
@@ -124,9 +105,9 @@ def test_export_into_the_default_bundle_itself_keeps_its_threshold_and_prior(who
 
 
 def test_export_chooses_the_threshold_on_the_fold_bundles_it_is_given(
-    whole, tiny_bundle, tmp_path, monkeypatch, capsys
+    tiny_whole_bundle, tiny_bundle, tmp_path, monkeypatch, capsys
 ):
-    ckpt, bundle = whole
+    ckpt, bundle = tiny_whole_bundle
     monkeypatch.setattr(train_cli, "DEFAULT_BUNDLE", source_bundle(bundle, tmp_path / "default", preset="cpu"))
     out = tmp_path / "b"
     assert (
@@ -142,8 +123,10 @@ def test_export_chooses_the_threshold_on_the_fold_bundles_it_is_given(
     assert "the default bundle's threshold and prior are not carried; choose them with --thesaurus\n" in said
 
 
-def test_export_refuses_a_bad_source_before_it_writes_anything(whole, tiny_bundle, tmp_path, monkeypatch, capsys):
-    ckpt = whole[0]
+def test_export_refuses_a_bad_source_before_it_writes_anything(
+    tiny_whole_bundle, tiny_bundle, tmp_path, monkeypatch, capsys
+):
+    ckpt = tiny_whole_bundle[0]
     out = tmp_path / "b"
     other = source_bundle(tiny_bundle[1], tmp_path / "other", preset="cpu")
     assert (
