@@ -475,8 +475,8 @@ def export_command(args: argparse.Namespace) -> int:
         _threshold_samples(args.threshold_from, meta.run_record()) if args.threshold_from else None,
         (args.thesaurus, _thesaurus(args.thesaurus)) if args.thesaurus else None,
     )
-    if args.thesaurus and not (args.data or os.environ.get("RPRAE_DATA")):
-        raise ValueError("--thesaurus acts its commands on the NAO recordings: give --data (or set RPRAE_DATA)")
+    if args.thesaurus and not (args.data or os.environ.get(nao.DATA_ENV)):
+        raise ValueError(f"--thesaurus acts its commands on the NAO recordings: give --data (or set {nao.DATA_ENV})")
     needs_data = not args.no_evaluation or meta.scenes is None or args.thesaurus
     recordings = nao.load(args.data) if needs_data else None
     out = Path(args.out)
