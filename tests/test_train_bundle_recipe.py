@@ -12,7 +12,7 @@ import pytest
 
 from rprae_rt import cli
 from rprae_rt.bundle import read, read_manifest
-from rprae_rt.manifest import Draw, NeighbourPrior, Refusal
+from rprae_rt.manifest import Draw, Manifest, NeighbourPrior, Refusal
 from rprae_train import cli as train_cli
 from rprae_train.bundle import recipe
 from rprae_train.bundle.export import write_manifest
@@ -46,8 +46,21 @@ def test_a_re_export_of_the_same_model_gets_the_threshold_and_prior_as_they_are(
     assert why is None and manifest.refusal == REFUSAL and manifest.neighbour_prior == PRIOR
 
 
+def other_weights(manifest: Manifest) -> Manifest:
+    """`manifest` as if its retrofit graph held other weights."""
+    return dataclasses.replace(manifest, files={**manifest.files, "retrofit.onnx": "0" * 64})
+
+
+def test_a_re_export_whose_run_record_lost_retired_fields_is_still_the_same_model(tiny_whole_bundle, tmp_path):
+    source = source_bundle(tiny_whole_bundle[1], tmp_path / "default", retired_field=0.0)
+    why, target = carried(tiny_whole_bundle[1], source, tmp_path)
+    assert why is None and read_manifest(target / "manifest.json").neighbour_prior == PRIOR
+
+
 def test_another_model_of_the_recipe_names_the_one_its_prior_was_chosen_on_once(tiny_whole_bundle, tmp_path):
     source = source_bundle(tiny_whole_bundle[1], tmp_path / "default", seed=7)
+    path = source / "manifest.json"
+    write_manifest(path, other_weights(read_manifest(path)))
     why, target = carried(tiny_whole_bundle[1], source, tmp_path)
     manifest = read_manifest(target / "manifest.json")
     assert why is None and manifest.refusal == REFUSAL  # chosen on the recipe's folds: as it is
@@ -60,7 +73,7 @@ def test_another_model_of_the_recipe_names_the_one_its_prior_was_chosen_on_once(
         again / "manifest.json",
         dataclasses.replace(read_manifest(again / "manifest.json"), training={**manifest.training, "seed": 8}),
     )
-    assert recipe.carry(again, manifest, "b") is None
+    assert recipe.carry(again, other_weights(manifest), "b") is None
     assert read_manifest(again / "manifest.json").neighbour_prior == manifest.neighbour_prior
 
 

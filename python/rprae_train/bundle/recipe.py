@@ -50,11 +50,18 @@ def carry(bundle: Path, given: Manifest, name: str) -> str | None:
     if held_out := set(target.groups) - set(target.trained_words):
         return f"holds out {len(held_out)} words (fold {target.training.get('fold')}), as the models that chose them"
     prior = given.neighbour_prior
-    if prior is not None and target.training != given.training and CHOSEN_ON not in prior.chosen_on:
+    if prior is not None and not same_model(target, given) and CHOSEN_ON not in prior.chosen_on:
         run = ", ".join(f"{k} {given.training.get(k)}" for k in ("seed", "fold", "iteration"))
         prior = dataclasses.replace(prior, chosen_on=f"{prior.chosen_on}{CHOSEN_ON}{name}: {run})")
     write_manifest(path, dataclasses.replace(target, refusal=given.refusal, neighbour_prior=prior))
     return None
+
+
+def same_model(a: Manifest, b: Manifest) -> bool:
+    """Whether two bundles hold one model: the same graphs, byte for byte. Their run records may differ, by the
+    fields a later version retired."""
+    graphs = {n for n in a.files if n.endswith(".onnx")}
+    return graphs == {n for n in b.files if n.endswith(".onnx")} and all(a.files[n] == b.files[n] for n in graphs)
 
 
 CHOSEN_ON = " (chosen on "
