@@ -621,6 +621,7 @@ def _grounding(ctx: Context) -> str:
 _PRIOR_COLUMNS: tuple[tuple[str, Pick], ...] = (
     *((f"Table VI {c}", at("by_parts_of_speech", "test", c)) for c in ("verb", "adj", "adv", "verb+adj+adv")),
     *((f"proxy {n} unseen", at("summary", "test", "proxy", n)) for n in ("1", "2", "3")),
+    ("Exp. 1", at("summary", "test", "experiment1")),  # it reads no held-out word: the same both ways
 )
 
 
