@@ -51,10 +51,20 @@ def other_weights(manifest: Manifest) -> Manifest:
     return dataclasses.replace(manifest, files={**manifest.files, "retrofit.onnx": "0" * 64})
 
 
-def test_a_re_export_whose_run_record_lost_retired_fields_is_still_the_same_model(tiny_whole_bundle, tmp_path):
+def test_a_re_export_whose_run_record_and_word_table_differ_is_still_the_same_model(tiny_whole_bundle, tmp_path):
     source = source_bundle(tiny_whole_bundle[1], tmp_path / "default", retired_field=0.0)
+    path = source / "manifest.json"
+    m = read_manifest(path)
+    write_manifest(path, dataclasses.replace(m, files={**m.files, "embeddings.npy": "0" * 64}))
     why, target = carried(tiny_whole_bundle[1], source, tmp_path)
     assert why is None and read_manifest(target / "manifest.json").neighbour_prior == PRIOR
+
+
+def test_bundles_with_other_graphs_are_other_models():
+    m = read_manifest(train_cli.DEFAULT_BUNDLE / "manifest.json")
+    assert recipe.same_model(m, m) and not recipe.same_model(m, other_weights(m))
+    files = {n: h for n, h in m.files.items() if n != "word_encoder.onnx"}
+    assert not recipe.same_model(m, dataclasses.replace(m, files=files))
 
 
 def test_another_model_of_the_recipe_names_the_one_its_prior_was_chosen_on_once(tiny_whole_bundle, tmp_path):

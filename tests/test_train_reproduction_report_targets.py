@@ -76,12 +76,14 @@ def test_a_rate_that_misses_its_bound_does_not_read_as_the_bound():
     assert "missed: test actions 1 unseen 97.75% vs 97.78%)" in judged({"rprae": run})
 
 
-def test_a_missed_cell_gives_its_standard_error_over_the_runs():
+def test_a_missed_cell_gives_its_standard_error_over_the_runs_and_how_many_it_falls_short():
     runs = [paper_like(0.01) for _ in range(4)]
     for run, v in zip(runs, (0.95, 0.96, 0.97, 0.98), strict=True):
         run["summary"]["test"]["speed"]["1"] = v
     said = judged({"rprae": runs})
-    assert "missed: test actions 1 unseen 96.5% ± 0.6 vs 97.8%)" in said  # sd 1.29 over 4 runs
+    assert (
+        "missed: test actions 1 unseen 96.5% ± 0.6 vs 97.8%, 2.0 SE short)" in said
+    )  # sd 1.29 over 4 runs, (97.78 - 96.5) / 0.645
 
 
 def test_a_missed_table6_cell_says_how_likely_the_robots_trials_are_at_our_rate():

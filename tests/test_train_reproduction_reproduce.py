@@ -487,6 +487,7 @@ def test_the_lexicon_evaluates_every_run_again_with_its_held_out_words_grounded(
     section = report.split("## With the lexicon (beyond the paper)", 1)[1].split("\n## ", 1)[0]
     assert "Table I overlaps the thesaurus" in section and "(3 of 3;" in section
     assert "| rPRAE, glove-6b-50d | 1 |" in section and "--lexicon" in report
+    assert "| proxy 3 unseen | Exp. 1 |" in section and "Table VI's target over the same rPRAE runs" in section
     written = {p: p.stat().st_mtime_ns for p in out.glob("runs/*/evaluation-lexicon.json")}
     assert cli.main(tiny_reproduction(nao_data, out, 1, "--lexicon")) == 0
     assert {p: p.stat().st_mtime_ns for p in written} == written  # read, not evaluated again

@@ -58,8 +58,10 @@ def carry(bundle: Path, given: Manifest, name: str) -> str | None:
 
 
 def same_model(a: Manifest, b: Manifest) -> bool:
-    """Whether two bundles hold one model: the same graphs, byte for byte. Their run records may differ, by the
-    fields a later version retired."""
+    """Whether two bundles hold one model: the same graphs, by their manifests' sha256. The word table, tokenizer,
+    lexicon and run record do not decide it: a re-export's table may differ by a float16 step where the
+    pre-trained vectors were computed under another torch, and its run record by the fields a later version
+    retired."""
     graphs = {n for n in a.files if n.endswith(".onnx")}
     return graphs == {n for n in b.files if n.endswith(".onnx")} and all(a.files[n] == b.files[n] for n in graphs)
 

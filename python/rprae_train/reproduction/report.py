@@ -677,7 +677,7 @@ def _both_ways(ctx: Context, again: dict[str, RunResult], how: str) -> str:
                 ways = (("as trained", ctx.results), (how, again))
                 judged += [_table6_over(e, way, both, results) for way, results in ways]
     measured = sum(r.name in again for r in ctx.runs)
-    targets_line = "\n\nTable VI's target over the same runs:\n\n" + "\n".join(judged) if judged else ""
+    targets_line = "\n\nTable VI's target over the same rPRAE runs:\n\n" + "\n".join(judged) if judged else ""
     return (
         f"Test actions (%), as trained → {how}, means over the runs evaluated both ways ({measured} of "
         f"{len(ctx.runs)}; a run is evaluated from its checkpoint, which a folder of evaluations alone lacks):\n\n"

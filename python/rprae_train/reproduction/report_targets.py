@@ -78,7 +78,8 @@ def section(values: Values, rprae: Sequence[str], prae: Collection[str], other_d
             lines.append(_above_prae(e, ours))
     return (
         "## Targets (means over the runs; the bounds are the paper's rPRAE unless said)\n\n"
-        "A missed cell gives our mean ± its standard error over the runs. The robot's Table VI is one trial per "
+        "A missed cell gives our mean ± its standard error (SE) over the runs, and by how many SE it falls short: "
+        "at 2 or more the miss is beyond the noise of our runs. The robot's Table VI is one trial per "
         f"pattern ({paper_values.PATTERNS['train']} training, {paper_values.PATTERNS['test']} test patterns): a "
         "missed cell of it also gives the robot's count and P, the binomial chance that as many trials at our "
         "rate achieve that count or more; where P is 0.05 or more, the robot's figure is within what its trials "
@@ -216,7 +217,8 @@ def _bound_line(e: str, what: str, cells: list[Cell], unit: Unit) -> str:
 def _missed(c: Cell, unit: Unit) -> str:
     ours, bound = unit.pair(c.ours.mean, c.bound)
     se = c.ours.se
-    said = f"{c.what} {ours}{'' if se != se else f' ± {unit.spread(se)}'} vs {bound}"
+    short = f", {abs(c.ours.mean - c.bound) / se:.1f} SE short" if se == se and se > 0 else ""
+    said = f"{c.what} {ours}{'' if se != se else f' ± {unit.spread(se)}'} vs {bound}{short}"
     if c.trials is None or c.ours.mean != c.ours.mean:
         return said
     count = round(c.bound * c.trials)
