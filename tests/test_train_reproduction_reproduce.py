@@ -257,7 +257,7 @@ def test_a_neighbour_prior_evaluates_every_run_again_through_it_once(reproductio
     report = (out / "report.md").read_text()
     section = report.split("## Through the neighbour prior", 1)[1].split("\n## ", 1)[0]
     assert "The prior verb=0.75/0.05" in section and "(3 of 3;" in section and "| rPRAE, glove-6b-50d | 1 |" in section
-    assert "Table VI's target over the same runs:" in section
+    assert "Table VI's target over the same rPRAE runs:" in section
     for how in ("as trained", "through the prior"):
         assert f"- `glove-6b-50d, {how}`: the proxy at or above Table VI's rPRAE (the robot) in every column" in section
     assert "--neighbour-prior verb=0.75/0.05" in report  # the command that writes this report
