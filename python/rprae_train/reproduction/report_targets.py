@@ -217,8 +217,9 @@ def _bound_line(e: str, what: str, cells: list[Cell], unit: Unit) -> str:
 def _missed(c: Cell, unit: Unit) -> str:
     ours, bound = unit.pair(c.ours.mean, c.bound)
     se = c.ours.se
-    short = f", {abs(c.ours.mean - c.bound) / se:.1f} SE short" if se == se and se > 0 else ""
-    said = f"{c.what} {ours}{'' if se != se else f' ± {unit.spread(se)}'} vs {bound}{short}"
+    spread = "" if se != se else f" ± {unit.spread(se)}"
+    short = f", {abs(c.ours.mean - c.bound) / se:.1f} SE short" if se > 0 else ""  # NaN > 0 is False
+    said = f"{c.what} {ours}{spread} vs {bound}{short}"
     if c.trials is None or c.ours.mean != c.ours.mean:
         return said
     count = round(c.bound * c.trials)
